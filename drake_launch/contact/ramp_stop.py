@@ -1,0 +1,92 @@
+"""`RampStop`: the ramp's angle limits as a one-sided spring-damper at the hinge.
+
+A continuous MultibodyPlant ignores joint limits (DRAKE_NOTES.md), so the stop at
+θ_max = 36° (and the horizontal stop at 0°) is a moment about the hinge axis:
+
+    τ = −k (θ − θ_max) − c θ̇,  clipped to τ ≤ 0,   for θ > θ_max
+    τ = +k (θ_min − θ) − c θ̇,  clipped to τ ≥ 0,   for θ < θ_min
+
+(zero in between). The clipping means the stop pushes, never pulls: the damper is active
+only while the stop is compressed. The moment acts on the ramp about +y_S (the hinge axis)
+and its reaction on the ship.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_launch.plant.ports import declare_spatial_force_output, make_force
+
+
+def stop_torque(theta, theta_dot, lower, upper, k, c):
+    """Moment about the hinge axis [N m] of the one-sided stops (module docstring)."""
+    if theta > upper:
+        return min(0.0, -k * (theta - upper) - c * theta_dot)
+    if theta < lower:
+        return max(0.0, k * (lower - theta) - c * theta_dot)
+    return 0.0
+
+
+class RampStop(LeafSystem):
+    """One-sided spring-damper stops at the ramp hinge's angle limits.
+
+    Input ports:
+        state: the plant's state vector [q; v].
+        body_poses: the plant's X_WB (for the hinge axis direction in W).
+
+    Output ports:
+        spatial_force: the stop moment on the ramp and its reaction on the ship, in W.
+        stop_torque: vector [τ] about the hinge axis [N m] (positive lowers the free end).
+    """
+
+    def __init__(self, state_size, q_index, v_index, ramp_index, ship_index,
+                 lower, upper, k, c):
+        """Args:
+            state_size: nq + nv of the plant.
+            q_index, v_index: the hinge's position and velocity entries in [q; v].
+            ramp_index, ship_index: BodyIndex (int) of ramp and ship.
+            lower, upper: θ_min, θ_max [rad]; k [N m/rad], c [N m s/rad]: stop law.
+        """
+        super().__init__()
+        self.q_index, self.v_index = q_index, v_index
+        self.ramp_index, self.ship_index = ramp_index, ship_index
+        self.lower, self.upper, self.k, self.c = lower, upper, k, c
+        self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
+        self._poses = self.DeclareAbstractInputPort("body_poses",
+                                                    AbstractValue.Make([RigidTransform()]))
+        prereq = [self.input_port_ticket(self._state.get_index()),
+                  self.input_port_ticket(self._poses.get_index())]
+        declare_spatial_force_output(self, self._calc, prereq)
+        self.DeclareVectorOutputPort("stop_torque", BasicVector(1), self._calc_torque,
+                                     prerequisites_of_calc=set(prereq))
+
+    def _torque(self, context):
+        x = self._state.Eval(context)
+        return stop_torque(x[self.q_index], x[self.v_index], self.lower, self.upper,
+                           self.k, self.c)
+
+    def _calc(self, context, output):
+        tau = self._torque(context)
+        axis_W = self._poses.Eval(context)[self.ship_index].rotation().matrix()[:, 1]
+        m = tau * axis_W
+        output.set_value([make_force(self.ramp_index, np.zeros(3), m),
+                          make_force(self.ship_index, np.zeros(3), -m)])
+
+    def _calc_torque(self, context, output):
+        output.SetAtIndex(0, self._torque(context))
+
+    @staticmethod
+    def AddToBuilder(builder, plant, hinge, ramp_index, ship_index, lower, upper, k, c):
+        """Wire a stop on the revolute joint ``hinge`` of ``plant``."""
+        sys = builder.AddNamedSystem(
+            "ramp_stop",
+            RampStop(plant.num_multibody_states(), hinge.position_start(),
+                     plant.num_positions() + hinge.velocity_start(), ramp_index, ship_index,
+                     lower, upper, k, c),
+        )
+        builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
+        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
+        return sys

@@ -1,0 +1,133 @@
+"""The paper's figures 6–8 from a `LaunchResult`, rendered with matplotlib (Agg).
+
+- fig. 6: outlines of the module and the ramp (with pontoon) in the x–z plane of W every
+  `output.outline_interval` seconds, with the water line (the wave surface along the ramp's
+  centre plane in waves).
+- fig. 7: module accelerations a_x, a_z [m/s²] and ε_y [rad/s²] against time.
+- fig. 8: module velocities v_x, v_z [m/s] and ω_y [rad/s] against time.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+
+def _outline_xz(vertices_B: np.ndarray, X_WB: np.ndarray) -> np.ndarray:
+    """Closed polygon of the hull's side projection on the x–z plane of W."""
+    V = vertices_B @ X_WB[:3, :3].T + X_WB[:3, 3]
+    pts = V[:, [0, 2]]
+    hull = ConvexHull(pts)
+    poly = pts[hull.vertices]
+    return np.vstack([poly, poly[:1]])
+
+
+def outline_times(t: np.ndarray, interval: float) -> np.ndarray:
+    """Indices of the samples nearest to 0, interval, 2 interval, ..."""
+    targets = np.arange(0.0, t[-1] + 1e-9, interval)
+    idx = np.searchsorted(t, targets)
+    idx = np.clip(idx, 0, t.size - 1)
+    return np.unique(idx)
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def render_figures(result) -> dict[str, bytes]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = result.scenario
+    lay = result.layout
+    t = result.time
+    c = result.columns
+    out = {}
+
+    # Fig. 6
+    fig, ax = plt.subplots(figsize=(11, 5.5))
+    idx = outline_times(t, s.output.outline_interval)
+    cmap = plt.get_cmap("viridis")
+    X_RP = lay.X_RP.GetAsMatrix4()
+    xs_all = []
+    for j, i in enumerate(idx):
+        col = cmap(j / max(len(idx) - 1, 1))
+        Xm = result.poses["module"][i]
+        Xr = result.poses["ramp"][i]
+        pm = _outline_xz(lay.module_hull.vertices_B, Xm)
+        pr = _outline_xz(lay.ramp_structure.vertices_B, Xr)
+        pp = _outline_xz(lay.pontoon_hull.vertices_B, Xr @ X_RP)
+        ax.plot(pm[:, 0], pm[:, 1], color=col, lw=1.0)
+        ax.plot(pr[:, 0], pr[:, 1], color=col, lw=0.6, ls="--")
+        ax.plot(pp[:, 0], pp[:, 1], color=col, lw=0.6, ls=":")
+        xs_all.append(pm[:, 0])
+    xs = np.concatenate(xs_all + [np.array([-3.0, s.ramp.length + 3.0])])
+    x_lo, x_hi = xs.min() - 2.0, xs.max() + 2.0
+    wf = result.wave_field
+    xw = np.linspace(x_lo, x_hi, 400)
+    if wf is None or wf.is_still:
+        ax.plot([x_lo, x_hi], [0.0, 0.0], color="tab:blue", lw=1.5, label="still water")
+    else:
+        pts = np.stack([xw, np.zeros_like(xw), np.zeros_like(xw)], axis=1)
+        for j, i in enumerate(idx):
+            col = cmap(j / max(len(idx) - 1, 1))
+            ax.plot(xw, wf.elevation(pts, t[i]), color=col, lw=0.5, alpha=0.7)
+        ax.plot([], [], color="tab:blue", lw=0.5, label="wave surface (y = 0)")
+    sh = s.ship
+    ax.fill([x_lo, 0, 0, x_lo], [sh.hinge_height, sh.hinge_height, -sh.draught, -sh.draught],
+            color="0.85", zorder=0, label="ship stern")
+    ax.plot([], [], color="k", lw=1.0, label="module")
+    ax.plot([], [], color="k", lw=0.6, ls="--", label="ramp structure")
+    ax.plot([], [], color="k", lw=0.6, ls=":", label="pontoon")
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (aft) [m]")
+    ax.set_ylabel("z (up) [m]")
+    ax.set_title(f"Fig. 6 - module and ramp outlines every {s.output.outline_interval:g} s "
+                 f"({s.name}, t = 0 ... {t[-1]:.1f} s, dark to light)")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out["fig6_outlines.png"] = _png(fig)
+
+    # Fig. 7
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    axs[0].plot(t, c["module_ax"], label="a_x")
+    axs[0].plot(t, c["module_az"], label="a_z")
+    axs[0].set_ylabel("acceleration [m/s²]")
+    axs[0].legend()
+    axs[0].grid(alpha=0.3)
+    axs[1].plot(t, c["module_alpha_y"], color="tab:green", label="ε_y")
+    axs[1].set_ylabel("angular acceleration [rad/s²]")
+    axs[1].set_xlabel("time [s]")
+    axs[1].legend()
+    axs[1].grid(alpha=0.3)
+    axs[0].set_title(f"Fig. 7 - module accelerations at the centre of mass ({s.name})")
+    fig.tight_layout()
+    out["fig7_accelerations.png"] = _png(fig)
+
+    # Fig. 8
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    axs[0].plot(t, c["module_vx"], label="v_x")
+    axs[0].plot(t, c["module_vz"], label="v_z")
+    axs[0].set_ylabel("velocity [m/s]")
+    axs[0].legend()
+    axs[0].grid(alpha=0.3)
+    axs[1].plot(t, c["module_wy"], color="tab:green", label="ω_y")
+    axs[1].set_ylabel("angular velocity [rad/s]")
+    axs[1].set_xlabel("time [s]")
+    axs[1].legend()
+    axs[1].grid(alpha=0.3)
+    axs[0].set_title(f"Fig. 8 - module velocities of the centre of mass ({s.name})")
+    fig.tight_layout()
+    out["fig8_velocities.png"] = _png(fig)
+    return out

@@ -1,0 +1,234 @@
+"""`make_launch_diagram(scenario)`: the one function that builds the launch Diagram.
+
+Plant (continuous, `time_step = 0`): the ship (welded to the world when
+`ship.motion = fixed`), the ramp on the revolute `ramp_hinge` about +y_S (or welded at
+`ramp.lock_angle_deg`), the pontoon welded under the ramp, and the module as a free body.
+Gravity comes from the plant. Each physical effect is one LeafSystem whose
+`spatial_force` output joins the others in an `ExternallyAppliedSpatialForceMultiplexer`
+feeding the plant's `applied_spatial_force` input:
+
+    waves ─► wetted_surface ─► hydrostatics ─┐
+                    └────────► panel_drag ────┤
+    plant ─► node_contact ────────────────────┼─► force multiplexer ─► plant
+    plant ─► ramp_stop ───────────────────────┘
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RotationMatrix
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    ExternallyAppliedSpatialForceMultiplexer,
+)
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_launch.contact.node_contact import NodeContact
+from drake_launch.contact.nodes import ContactLaw, ContactPair, NodeSet, Patch
+from drake_launch.contact.ramp_stop import RampStop
+from drake_launch.hydro.bodies import HydroBody
+from drake_launch.hydro.drag import PanelDrag
+from drake_launch.hydro.hydrostatics import Hydrostatics
+from drake_launch.hydro.wetted import WettedSurface
+from drake_launch.plant import sdf
+from drake_launch.plant.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
+from drake_launch.scenario.schema import Scenario
+from drake_launch.sim.recorder import LaunchRecorder
+from drake_launch.waves.field import WaveField
+from drake_launch.waves.system import Waves
+
+
+@dataclasses.dataclass
+class LaunchDiagram:
+    """The built Diagram with handles to what a user or a test needs."""
+
+    scenario: Scenario
+    layout: Layout
+    diagram: object
+    plant: object
+    scene_graph: object
+    bodies: dict  # name -> RigidBody (ship, ramp, pontoon, module)
+    hinge: object  # RevoluteJoint, or None when the ramp is locked
+    systems: dict  # name -> LeafSystem (waves, wetted_surface, hydrostatics, ...)
+    model_path: Path
+    wave_field: WaveField
+
+    def body_index(self, name: str) -> int:
+        return int(self.bodies[name].index())
+
+    def plant_context(self, root_context):
+        return self.plant.GetMyContextFromRoot(root_context)
+
+    def create_context(self):
+        """A Diagram context holding the scenario's initial state."""
+        context = self.diagram.CreateDefaultContext()
+        self.set_initial_state(context)
+        return context
+
+    def set_initial_state(self, root_context):
+        s = self.scenario
+        pc = self.plant.GetMyMutableContextFromRoot(root_context)
+        if self.hinge is not None:
+            self.hinge.set_angle(pc, math.radians(s.initial.ramp_angle_deg))
+            self.hinge.set_angular_rate(pc, s.initial.ramp_angular_velocity)
+        module = self.bodies["module"]
+        self.plant.SetFreeBodyPose(pc, module, initial_module_pose(s, self.layout))
+        mi = s.initial.module
+        self.plant.SetFreeBodySpatialVelocity(
+            pc, module, SpatialVelocity(np.asarray(mi.angular_velocity, float),
+                                        np.asarray(mi.velocity, float)))
+
+    def ramp_angle(self, plant_context) -> float:
+        """θ [rad] of the ramp relative to the ship (CONVENTIONS.md)."""
+        if self.hinge is not None:
+            return self.hinge.get_angle(plant_context)
+        return math.radians(self.scenario.ramp.lock_angle_deg)
+
+
+def wave_field_for(s: Scenario) -> WaveField:
+    env = s.environment
+    depth = env.water_depth if env.water_depth is not None else math.inf
+    if not s.effects.waves or s.waves.regular.height == 0.0:
+        return WaveField.still(rho=env.water_density, g=env.gravity, depth=depth)
+    w = s.waves.regular
+    omega = 2 * math.pi / w.period
+    return WaveField(
+        amplitude=[w.height / 2], omega=[omega], phase=[omega * w.phase_shift],
+        direction=[math.radians(w.direction_deg)], depth=depth, rho=env.water_density,
+        g=env.gravity, ramp_time=s.waves.ramp_time,
+    )
+
+
+def _model_directory(s: Scenario, layout: Layout) -> Path:
+    """models/ when it is this scenario's rendering, else a fresh temporary folder."""
+    d = sdf.models_dir()
+    if sdf.model_is_current(d, s, layout):
+        return d
+    tmp = Path(tempfile.mkdtemp(prefix="drake_launch_model_"))
+    sdf.write_model(tmp, s, layout)
+    return tmp
+
+
+def contact_pairs(layout: Layout, s: Scenario, module_i: int, ramp_i: int, ship_i: int):
+    """The four node/patch pairs: module nodes on ramp and ship decks; ramp end edge and
+    ship deck edge (at the hinge) against the module's bottom face."""
+    c, r, sh = s.contact, s.ramp, s.ship
+    I3 = np.eye(3)
+    ramp_deck = Patch("ramp_deck", ramp_i, I3, np.zeros(3), (0.0, r.length),
+                      (-r.breadth / 2, r.breadth / 2), c.depth_limit)
+    ship_deck = Patch("ship_deck", ship_i, I3, np.zeros(3), (-sh.stern_length, 0.0),
+                      (-sh.beam / 2, sh.beam / 2), c.depth_limit)
+    # Module bottom face: z_P = -z_M (outward), so P = M rotated by pi about x_M.
+    module_bottom = Patch("module_bottom", module_i,
+                          RotationMatrix.MakeXRotation(math.pi).matrix(),
+                          np.array([0.0, 0.0, layout.module_bottom_z]), layout.module_x_range,
+                          (-layout.module_y_half, layout.module_y_half), c.depth_limit)
+    nodes = NodeSet("module_bottom_nodes", module_i, layout.module_bottom_nodes_M)
+    ramp_edge = NodeSet("ramp_end_edge", ramp_i, layout.ramp_edge_nodes_R)
+    deck_edge = NodeSet("deck_edge", ship_i, layout.deck_edge_nodes_S)
+    return [
+        ContactPair(nodes, ramp_deck),
+        ContactPair(nodes, ship_deck),
+        ContactPair(ramp_edge, module_bottom),
+        ContactPair(deck_edge, module_bottom),
+    ]
+
+
+def make_launch_diagram(s: Scenario) -> LaunchDiagram:
+    """Build the launch Diagram for scenario ``s`` (see the module docstring)."""
+    layout = make_layout(s)
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
+    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -s.environment.gravity])
+    model_dir = _model_directory(s, layout)
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(str(model_dir / "package.xml"))
+    (instance,) = parser.AddModels(str(model_dir / sdf.MODEL_FILE))
+    bodies = {n: plant.GetBodyByName(n, instance) for n in ("ship", "ramp", "pontoon", "module")}
+    if s.ship.motion == "fixed":
+        plant.WeldFrames(plant.world_frame(), bodies["ship"].body_frame(), X_WS_at_rest(s))
+    hinge = None
+    if s.ramp.lock_angle_deg is None:
+        hinge = plant.GetJointByName("ramp_hinge", instance)
+        hinge.set_default_angle(math.radians(s.initial.ramp_angle_deg))
+    plant.Finalize()
+    plant.SetDefaultFloatingBaseBodyPose(bodies["module"], initial_module_pose(s, layout))
+
+    idx = {n: int(b.index()) for n, b in bodies.items()}
+    field = wave_field_for(s)
+    systems = {}
+    forces = []
+    systems["waves"] = Waves.AddToBuilder(builder, field)
+    env = s.environment
+    if s.effects.hydrostatics or s.effects.drag:
+        hydro_bodies = [
+            HydroBody("module", idx["module"], layout.module_hull, 1.0,
+                      s.module.friction_drag_coefficient, s.module.pressure_drag_coefficient),
+            HydroBody("pontoon", idx["pontoon"], layout.pontoon_hull, 1.0,
+                      s.pontoon.friction_drag_coefficient,
+                      s.pontoon.pressure_drag_coefficient),
+            HydroBody("ramp_structure", idx["ramp"], layout.ramp_structure,
+                      layout.structure_fraction, s.ramp.friction_drag_coefficient,
+                      s.ramp.pressure_drag_coefficient),
+        ]
+        wetted = WettedSurface.AddToBuilder(builder, plant, systems["waves"], hydro_bodies)
+        systems["wetted_surface"] = wetted
+        if s.effects.hydrostatics:
+            systems["hydrostatics"] = Hydrostatics.AddToBuilder(
+                builder, wetted, systems["waves"], env.water_density, env.gravity)
+            forces.append(systems["hydrostatics"])
+        if s.effects.drag:
+            systems["panel_drag"] = PanelDrag.AddToBuilder(
+                builder, plant, wetted, systems["waves"], env.water_density)
+            forces.append(systems["panel_drag"])
+    if s.effects.contact:
+        c = s.contact
+        law = ContactLaw(c.stiffness, c.max_force, c.damping, c.friction,
+                         c.regularisation_speed)
+        pairs = contact_pairs(layout, s, idx["module"], idx["ramp"], idx["ship"])
+        systems["node_contact"] = NodeContact.AddToBuilder(
+            builder, plant, pairs, law, idx["module"], idx["ramp"], idx["ship"])
+        forces.append(systems["node_contact"])
+    if hinge is not None:
+        systems["ramp_stop"] = RampStop.AddToBuilder(
+            builder, plant, hinge, idx["ramp"], idx["ship"],
+            math.radians(s.ramp.min_angle_deg), math.radians(s.ramp.max_angle_deg),
+            s.ramp.stop_stiffness, s.ramp.stop_damping)
+        forces.append(systems["ramp_stop"])
+    if forces:
+        mux = builder.AddNamedSystem("force_multiplexer",
+                                     ExternallyAppliedSpatialForceMultiplexer(len(forces)))
+        for i, f in enumerate(forces):
+            builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
+        builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
+        systems["force_multiplexer"] = mux
+    diagnostics = {}
+    if "node_contact" in systems:
+        diagnostics["contact_summary"] = systems["node_contact"].GetOutputPort("contact_summary")
+    if "ramp_stop" in systems:
+        diagnostics["stop_torque"] = systems["ramp_stop"].GetOutputPort("stop_torque")
+    if "wetted_surface" in systems:
+        diagnostics["wetted_area"] = systems["wetted_surface"].GetOutputPort("wetted_area")
+    recorder = builder.AddNamedSystem("recorder", LaunchRecorder(
+        plant.num_multibody_states(), s.simulation.sample_rate,
+        {k: p.size() for k, p in diagnostics.items()}))
+    builder.Connect(plant.get_state_output_port(), recorder.GetInputPort("state"))
+    builder.Connect(plant.get_body_spatial_accelerations_output_port(),
+                    recorder.GetInputPort("body_spatial_accelerations"))
+    for k, port in diagnostics.items():
+        builder.Connect(port, recorder.GetInputPort(k))
+    systems["recorder"] = recorder
+    diagram = builder.Build()
+    diagram.set_name("drake_launch")
+    return LaunchDiagram(
+        scenario=s, layout=layout, diagram=diagram, plant=plant, scene_graph=scene_graph,
+        bodies=bodies, hinge=hinge, systems=systems, model_path=model_dir / sdf.MODEL_FILE,
+        wave_field=field,
+    )

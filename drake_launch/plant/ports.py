@@ -1,0 +1,52 @@
+"""Helpers shared by the force LeafSystems: reading Drake pose/velocity lists into numpy
+and packing spatial forces into the plant's `applied_spatial_force` list type."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialForce, SpatialVelocity
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.tree import BodyIndex
+
+
+def declare_pose_inputs(system, with_velocities: bool = True):
+    """Declare the `body_poses` (and `body_spatial_velocities`) abstract input ports, with
+    the same types as the plant's outputs of those names."""
+    poses = system.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
+    vels = None
+    if with_velocities:
+        vels = system.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
+        )
+    return poses, vels
+
+
+def declare_spatial_force_output(system, calc, prerequisites, name: str = "spatial_force"):
+    """Declare an output port carrying a list of ExternallyAppliedSpatialForce."""
+    return system.DeclareAbstractOutputPort(
+        name,
+        lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+        calc,
+        prerequisites_of_calc=set(prerequisites),
+    )
+
+
+def pose_arrays(X_WB: RigidTransform) -> tuple[np.ndarray, np.ndarray]:
+    """(R_WB (3, 3), p_WBo (3,)) of a pose."""
+    return X_WB.rotation().matrix(), X_WB.translation()
+
+
+def velocity_arrays(V_WB: SpatialVelocity) -> tuple[np.ndarray, np.ndarray]:
+    """(w_WB (3,), v_WBo (3,)) of a spatial velocity, both in W."""
+    return V_WB.rotational(), V_WB.translational()
+
+
+def make_force(body_index: int, f_W: np.ndarray, m_Bo_W: np.ndarray) -> ExternallyAppliedSpatialForce:
+    """A spatial force with force f_W [N] and moment m_Bo_W [N m] about the body origin."""
+    F = ExternallyAppliedSpatialForce()
+    F.body_index = BodyIndex(int(body_index))
+    F.p_BoBq_B = np.zeros(3)
+    F.F_Bq_W = SpatialForce(np.asarray(m_Bo_W, float), np.asarray(f_W, float))
+    return F

@@ -1,0 +1,273 @@
+"""The scenario schema: dataclasses loaded with `pydrake.common.yaml.yaml_load_typed`.
+
+Every numeric key carries its allowed range and unit in the field metadata; `load.py`
+checks them and reports a violation with the file, the dotted key and the range. Defaults
+are the paper's tables (module length 12.3 m, see NOTES.md); where the paper is silent the
+default is justified in the `doc` beside it. Frames: CONVENTIONS.md.
+"""
+
+
+
+import dataclasses
+import math
+from typing import Optional
+
+INF = math.inf
+
+
+def P(default, lo=-INF, hi=INF, doc: str = "", unit: str = "", choices=None, length=None,
+      lo_open: bool = False):
+    """A scenario field with its documentation, unit and allowed range."""
+    meta = dict(doc=doc, unit=unit, range=(lo, hi), lo_open=lo_open)
+    if choices is not None:
+        meta["choices"] = tuple(choices)
+    if length is not None:
+        meta["length"] = length
+    if isinstance(default, list):
+        return dataclasses.field(default_factory=lambda d=tuple(default): list(d), metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def S(cls, doc: str = ""):
+    """A nested section."""
+    return dataclasses.field(default_factory=cls, metadata=dict(doc=doc))
+
+
+INTEGRATORS = (
+    "bogacki_shampine3", "explicit_euler", "implicit_euler", "radau1", "radau3",
+    "runge_kutta2", "runge_kutta3", "runge_kutta5", "semi_explicit_euler",
+    "velocity_implicit_euler",
+)
+
+
+@dataclasses.dataclass
+class Environment:
+    water_density: float = P(1025.0, 900.0, 1100.0, "sea water (NOTES.md draught check)",
+                             "kg/m^3")
+    gravity: float = P(9.81, 9.7, 9.9, "acceleration of gravity", "m/s^2")
+    water_depth: Optional[float] = P(None, 1.0, 1e5,
+                                     "water depth for the wave dispersion; null = deep water",
+                                     "m")
+
+
+@dataclasses.dataclass
+class ModuleConfig:
+    length: float = P(12.30, 1.0, 50.0,
+                      "NOTES.md: the table's 6.30 m contradicts Iyy and the draught; 12.30 m",
+                      "m")
+    breadth: float = P(5.65, 0.5, 20.0, "paper, table Module", "m")
+    height: float = P(2.50, 0.3, 10.0, "paper, table Module", "m")
+    design_draught: float = P(0.60, 0.0, 10.0,
+                              "paper, table Module (T); reported beside the computed draught",
+                              "m")
+    mass: float = P(43626.0, 1.0, 1e6, "paper, table Module", "kg", lo_open=True)
+    center_of_mass: list[float] = P(
+        [6.30, 0.0, 1.09], doc="x_G0, 0, z_G0 in frame M (paper, table Module)", unit="m",
+        length=3)
+    inertia: list[float] = P(
+        [125000.0, 334000.0, 334000.0], 0.0, INF,
+        "Ixx0, Iyy0, Izz0 about the centre of mass, module axes (paper eqs. 34-35)",
+        "kg m^2", length=3, lo_open=True)
+    hull_mesh: str = P("", doc="STL/OBJ hull in frame M; empty = box length x breadth x height")
+    panel_size: float = P(1.0, 0.05, 10.0,
+                          "largest panel side of the generated box hull; the pressure "
+                          "integral is exact at any size, 1 m resolves drag and wetting", "m")
+    friction_drag_coefficient: float = P(
+        0.003, 0.0, 1.0, "C_F: ITTC-57 line at Re ~ 1e7 (12 m hull at ~1 m/s) gives 0.003")
+    pressure_drag_coefficient: float = P(
+        0.6, 0.0, 5.0, "C_P: eq. 4 applies to lee faces too, so a box in cross-flow gets "
+        "~2 C_P = 1.2 on its frontal area (Hoerner's bluff-block value ~1.1-1.2)")
+
+
+@dataclasses.dataclass
+class PontoonConfig:
+    length: float = P(6.70, 0.1, 50.0, "paper, table Pontoon", "m")
+    breadth: float = P(6.50, 0.1, 50.0, "paper, table Pontoon", "m")
+    height: float = P(1.20, 0.1, 10.0, "paper, table Pontoon", "m")
+    mass: float = P(8000.0, 0.0, 1e6, "paper, table Pontoon", "kg", lo_open=True)
+    inertia: list[float] = P([29000.0, 31000.0, 58000.0], 0.0, INF,
+                             "paper, table Pontoon (eqs. 31-33)", "kg m^2", length=3,
+                             lo_open=True)
+    end_offset: float = P(0.0, 0.0, 50.0,
+                          "distance of the pontoon's aft face from the ramp's free end; 0 = "
+                          "flush, under the last segment as in the paper's Fig. 2", "m")
+    hull_mesh: str = P("", doc="STL/OBJ hull in frame P (centred); empty = box")
+    panel_size: float = P(0.5, 0.05, 10.0, "largest panel side of the generated box", "m")
+    friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F as for the module")
+    pressure_drag_coefficient: float = P(0.6, 0.0, 5.0, "C_P as for the module")
+
+
+@dataclasses.dataclass
+class RampConfig:
+    length: float = P(18.30, 1.0, 100.0, "paper, table Ramp", "m")
+    breadth: float = P(5.80, 0.5, 50.0, "paper, table Ramp", "m")
+    mass: float = P(22000.0, 0.0, 1e7, "paper, table Ramp", "kg", lo_open=True)
+    inertia: list[float] = P([62000.0, 614000.0, 676000.0], 0.0, INF,
+                             "paper, table Ramp (thin plate, NOTES.md)", "kg m^2", length=3,
+                             lo_open=True)
+    min_angle_deg: float = P(0.0, -90.0, 90.0, "lower stop: horizontal", "deg")
+    max_angle_deg: float = P(36.0, -90.0, 90.0, "paper, table Ramp: largest angle 36 deg",
+                             "deg")
+    structure_depth: float = P(0.60, 0.05, 5.0,
+                               "girder depth under the deck, ~span/30 for an 18.3 m span; "
+                               "the pontoon hangs below it", "m")
+    steel_density: float = P(7850.0, 1000.0, 20000.0,
+                             "the flooded structure displaces its steel volume M_R/rho_s",
+                             "kg/m^3")
+    panel_size: float = P(1.0, 0.05, 10.0, "largest panel side of the structure box", "m")
+    friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F of the structure")
+    pressure_drag_coefficient: float = P(1.0, 0.0, 5.0,
+                                         "C_P of the structure: an open girder grid is "
+                                         "blunter than a closed box")
+    stop_stiffness: float = P(2.0e9, 0.0, 1e13,
+                              "k of the 36 deg stop: ~0.2 deg deflection under the weight "
+                              "moment of ramp + module (~6e6 N m)", "N m/rad", lo_open=True)
+    stop_damping: float = P(1.0e8, 0.0, 1e12,
+                            "c of the stop: damping ratio ~0.35 against ~1e7 kg m^2 about the "
+                            "hinge", "N m s/rad")
+    lock_angle_deg: Optional[float] = P(None, -90.0, 90.0,
+                                        "weld the ramp at this angle (null = free hinge)",
+                                        "deg")
+
+
+@dataclasses.dataclass
+class ShipConfig:
+    motion: str = P("fixed", doc="fixed (this release; issue 4 adds rao and free)",
+                    choices=("fixed",))
+    hinge_height: float = P(7.0, -5.0, 40.0, "paper, scenario 1: H_RF", "m")
+    stern_length: float = P(30.0, 1.0, 400.0,
+                            "length of the modelled stern block (deck contact and drawing)",
+                            "m")
+    beam: float = P(25.0, 1.0, 80.0, "ship's beam (drawing and deck extent)", "m")
+    draught: float = P(6.0, 0.1, 30.0, "keel depth below still water (drawing)", "m")
+    mass: float = P(5.0e6, 1.0, 1e10, "ship mass (used once the ship moves, issue 4)", "kg",
+                    lo_open=True)
+    radii_of_gyration: list[float] = P(
+        [10.0, 40.0, 40.0], 0.0, 500.0,
+        "k_xx, k_yy, k_zz [m]: ~0.4 B and ~0.25 L of a 160 m ferry", "m", length=3,
+        lo_open=True)
+
+
+@dataclasses.dataclass
+class ContactConfig:
+    stiffness: float = P(5.0e6, 0.0, 1e12,
+                         "E_spr per node: 5 mm static deflection of the module resting on "
+                         "14 nodes on a 26 deg ramp (43.6 t g cos26 / 14 / 5e6)", "N/m",
+                         lo_open=True)
+    max_force: float = P(3.0e5, 0.0, 1e12,
+                         "R_MAX per node: ~11 x the static node load (27 kN); s_spr = "
+                         "R_MAX/E_spr = 60 mm", "N", lo_open=True)
+    damping: float = P(4.0e4, 0.0, 1e12,
+                       "c_DAMP per node: damping ratio ~0.16 of one node's share of the "
+                       "module's mass (2 zeta sqrt(E m/14))", "N s/m")
+    friction: float = P(0.05, 0.0, 2.0, "rolling friction mu (NOTES.md example value)")
+    regularisation_speed: float = P(0.01, 1e-6, 1.0,
+                                    "v_reg of e_T = V_T/sqrt(|V_T|^2+v_reg^2)", "m/s",
+                                    lo_open=True)
+    nodes_along: int = P(7, 2, 100, "bearing-node stations along the module's bottom "
+                         "(~2 m apart over 12.3 m, a roller spacing)")
+    nodes_across: int = P(2, 1, 20, "bearing-node lines across: two skids")
+    node_end_inset: float = P(0.3, 0.0, 10.0, "first/last station from the hull ends", "m")
+    node_side_inset: float = P(0.5, 0.0, 10.0, "skid lines inboard of the bottom edges", "m")
+    edge_nodes: int = P(5, 2, 100, "points on the ramp's end edge (and the deck edge at the "
+                        "hinge) that bear on the module's bottom face")
+    edge_half_width: float = P(2.5, 0.0, 50.0,
+                               "edge points span +-this across; inside the module's "
+                               "half-breadth 2.825 m so each can bear", "m")
+    depth_limit: float = P(0.5, 0.01, 5.0,
+                           "a node deeper than this under a surface is past it, not in it "
+                           "(~8 x s_spr)", "m", lo_open=True)
+
+
+@dataclasses.dataclass
+class Effects:
+    hydrostatics: bool = P(True, doc="panel hydrostatics (eq. 3)")
+    drag: bool = P(True, doc="panel drag (eqs. 4-5)")
+    contact: bool = P(True, doc="node contact module/ramp/deck (eqs. 6-9)")
+    added_mass: bool = P(False, doc="added mass (eqs. 10-13, 18): issue 3, not yet built")
+    slamming: bool = P(False, doc="slamming (eqs. 14-19): issue 3, not yet built")
+    waves: bool = P(False, doc="waves (eqs. 20-30); false = still water")
+    wind: bool = P(False, doc="wind on the module: issue 4, not yet built")
+
+
+@dataclasses.dataclass
+class RegularWave:
+    height: float = P(0.0, 0.0, 30.0, "H_W, crest to trough (paper, scenario table)", "m")
+    period: float = P(8.0, 0.5, 40.0, "T_W (paper, scenario table)", "s", lo_open=True)
+    phase_shift: float = P(0.0, -1e4, 1e4, "t_0W of eq. 22: zeta = a cos(k x - w (t - t0))",
+                           "s")
+    direction_deg: float = P(0.0, -360.0, 360.0,
+                             "travel direction from +x_W (aft) towards +y_W; 180 = waves "
+                             "running forward along the ship", "deg")
+
+
+@dataclasses.dataclass
+class WavesConfig:
+    regular: RegularWave = S(RegularWave, "one regular component (paper eqs. 20-29)")
+    ramp_time: float = P(5.0, 0.0, 600.0, "amplitude start-up ramp", "s")
+
+
+@dataclasses.dataclass
+class ModuleInitial:
+    placement: str = P("on_ramp", choices=("on_ramp", "on_deck", "pose"),
+                       doc="on_ramp/on_deck: resting on the ramp/ship deck at `station`; "
+                       "pose: at `position`/`rpy_deg`")
+    station: float = P(0.0, -1000.0, 1000.0,
+                       "x of the module's trailing end along the ramp (on_ramp, from the "
+                       "hinge) or along the ship deck (on_deck, negative = forward of the "
+                       "hinge); 0 = trailing end at the hinge: the whole module on the ramp",
+                       "m")
+    position: list[float] = P([0.0, 0.0, 0.0], doc="p_WMo for placement: pose", unit="m",
+                              length=3)
+    rpy_deg: list[float] = P([0.0, 0.0, 0.0], -360.0, 360.0, "roll, pitch, yaw of R_WM for "
+                             "placement: pose", "deg", length=3)
+    velocity: list[float] = P([0.0, 0.0, 0.0], -100.0, 100.0, "v_WMo in W", "m/s", length=3)
+    angular_velocity: list[float] = P([0.0, 0.0, 0.0], -50.0, 50.0, "w_WM in W", "rad/s",
+                                      length=3)
+
+
+@dataclasses.dataclass
+class InitialConfig:
+    ramp_angle_deg: float = P(26.0, -90.0, 90.0, "paper, scenario 1: alpha_R at t = 0",
+                              "deg")
+    ramp_angular_velocity: float = P(0.0, -10.0, 10.0, "d(theta)/dt at t = 0", "rad/s")
+    module: ModuleInitial = S(ModuleInitial)
+
+
+@dataclasses.dataclass
+class SimulationConfig:
+    duration: float = P(10.0, 0.0, 36000.0, "simulated time", "s", lo_open=True)
+    integrator: str = P("runge_kutta3", choices=INTEGRATORS,
+                        doc="Drake integration scheme (SimulatorConfig)")
+    accuracy: float = P(1e-3, 1e-12, 1.0, "integrator accuracy (error-controlled schemes)",
+                        lo_open=True)
+    max_step: float = P(0.02, 1e-7, 10.0, "largest step", "s", lo_open=True)
+    use_error_control: bool = P(True, doc="error control (false: fixed max_step)")
+    sample_rate: float = P(200.0, 1.0, 1e5, "output sampling rate", "Hz", lo_open=True)
+    max_speed: float = P(100.0, 1.0, 1e6, "a body faster than this is taken as diverged",
+                         "m/s", lo_open=True)
+
+
+@dataclasses.dataclass
+class OutputConfig:
+    figures: bool = P(True, doc="write fig6/fig7/fig8 PNG files")
+    outline_interval: float = P(0.2, 0.01, 100.0, "time between outlines in fig. 6", "s",
+                                lo_open=True)
+
+
+@dataclasses.dataclass
+class Scenario:
+    name: str = P("scenario", doc="label used in outputs")
+    description: str = P("", doc="free text")
+    seed: int = P(0, 0, 2**32 - 1, "random seed (wave phases from issue 4)")
+    environment: Environment = S(Environment)
+    module: ModuleConfig = S(ModuleConfig)
+    pontoon: PontoonConfig = S(PontoonConfig)
+    ramp: RampConfig = S(RampConfig)
+    ship: ShipConfig = S(ShipConfig)
+    contact: ContactConfig = S(ContactConfig)
+    effects: Effects = S(Effects)
+    waves: WavesConfig = S(WavesConfig)
+    initial: InitialConfig = S(InitialConfig)
+    simulation: SimulationConfig = S(SimulationConfig)
+    output: OutputConfig = S(OutputConfig)

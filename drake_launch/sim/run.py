@@ -1,0 +1,139 @@
+"""`run_launch(scenario)`: simulate a launch with Drake's integrators and return results.
+
+The Simulator is configured from `scenario.simulation` with `ApplySimulatorConfig`
+(Drake's integrator names). A monitor checks every step for divergence (non-finite state,
+a body faster than `simulation.max_speed`) and stops with the time, the body and the cause;
+it also drives the optional progress bar.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import EventStatus
+
+from drake_launch.errors import SimulationDiverged
+from drake_launch.plant.launch_diagram import LaunchDiagram, make_launch_diagram
+from drake_launch.scenario.schema import Scenario
+from drake_launch.sim.results import LaunchResult, build_result
+
+
+def simulator_config(s: Scenario) -> SimulatorConfig:
+    sim = s.simulation
+    return SimulatorConfig(
+        integration_scheme=sim.integrator,
+        max_step_size=sim.max_step,
+        accuracy=sim.accuracy,
+        use_error_control=sim.use_error_control,
+        target_realtime_rate=0.0,
+        publish_every_time_step=False,
+    )
+
+
+def _diverged(ld: LaunchDiagram, x: np.ndarray, t: float):
+    """(body, cause) if the plant state is unphysical, else None."""
+    plant = ld.plant
+    nq = plant.num_positions()
+    s = ld.scenario
+    for name in ("module", "ramp"):
+        body = ld.bodies[name]
+        if name == "ramp" and ld.hinge is not None:
+            q = x[ld.hinge.position_start()]
+            v = x[nq + ld.hinge.velocity_start()]
+            if not (np.isfinite(q) and np.isfinite(v)):
+                return name, "non-finite hinge angle or rate"
+            reach = s.ramp.length
+            if abs(v) * reach > s.simulation.max_speed:
+                return name, (f"ramp tip speed {abs(v) * reach:.3g} m/s exceeds "
+                              f"simulation.max_speed = {s.simulation.max_speed:g} m/s")
+            continue
+        if name == "module":
+            qs = body.floating_positions_start()
+            vs = body.floating_velocities_start_in_v()
+            q = x[qs:qs + 7]
+            v = x[nq + vs:nq + vs + 6]
+            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+                return name, "non-finite pose or velocity"
+            speed = float(np.linalg.norm(v[3:]))
+            if speed > s.simulation.max_speed:
+                return name, (f"speed {speed:.3g} m/s exceeds simulation.max_speed = "
+                              f"{s.simulation.max_speed:g} m/s")
+            depth = -float(q[6])
+            if depth > 200.0:
+                return name, f"sank to {depth:.0f} m below the surface"
+    if not np.all(np.isfinite(x)):
+        return "plant", "non-finite state"
+    return None
+
+
+def run_launch(scenario: Scenario | None = None, *, launch: LaunchDiagram | None = None,
+               progress: bool = False, duration: float | None = None) -> LaunchResult:
+    """Simulate a launch.
+
+    Args:
+        scenario: the scenario (ignored when ``launch`` is given).
+        launch: an already built `LaunchDiagram` (to reuse or to inspect afterwards).
+        progress: show a tqdm progress bar on stderr.
+        duration: override `scenario.simulation.duration` [s].
+
+    Returns:
+        A `LaunchResult` (samples at `simulation.sample_rate`, summary figures).
+
+    Raises:
+        SimulationDiverged: with the time, the body and the cause.
+    """
+    ld = launch if launch is not None else make_launch_diagram(scenario)
+    s = ld.scenario
+    T = float(duration if duration is not None else s.simulation.duration)
+    recorder = ld.systems["recorder"]
+    recorder.clear()
+    simulator = Simulator(ld.diagram, ld.create_context())
+    ApplySimulatorConfig(simulator_config(s), simulator)
+    context = simulator.get_mutable_context()
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(T, 3), unit="sim s", desc=s.name, leave=False,
+                   bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+    problem = {}
+
+    def monitor(root_context):
+        t = root_context.get_time()
+        x = root_context.get_continuous_state_vector().CopyToVector()
+        bad = _diverged(ld, x, t)
+        if bad is not None:
+            problem["t"], problem["body"], problem["cause"] = t, bad[0], bad[1]
+            return EventStatus.Failed(ld.diagram, f"{bad[0]}: {bad[1]}")
+        if bar is not None:
+            bar.n = round(min(t, T), 3)
+            bar.refresh()
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(monitor)
+    wall0 = time.perf_counter()
+    try:
+        simulator.Initialize()
+        simulator.AdvanceTo(T)
+    except RuntimeError as exc:
+        t = context.get_time()
+        if problem:
+            raise SimulationDiverged(problem["t"], problem["body"], problem["cause"]) from None
+        raise SimulationDiverged(t, "plant", f"integrator failed: {exc}") from None
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+    integrator = simulator.get_integrator()
+    stats = dict(
+        wall_time=wall,
+        simulated_time=T,
+        num_steps=int(integrator.get_num_steps_taken()),
+        num_derivative_evaluations=int(integrator.get_num_derivative_evaluations()),
+        largest_step=float(integrator.get_largest_step_size_taken()),
+        smallest_step=float(integrator.get_smallest_adapted_step_size_taken())
+        if s.simulation.use_error_control else float(s.simulation.max_step),
+    )
+    return build_result(ld, recorder, stats)

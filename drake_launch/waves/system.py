@@ -1,0 +1,35 @@
+"""The `Waves` LeafSystem: publishes the wave field at the context time."""
+
+from __future__ import annotations
+
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from drake_launch.waves.field import WaveField, WaveSnapshot
+
+
+class Waves(LeafSystem):
+    """Source of the sea surface and water kinematics.
+
+    Output ports:
+        wave_field: ``WaveSnapshot`` (the :class:`WaveField` with the context time), which
+            the force systems evaluate at their own points (elevation, water velocity,
+            dynamic pressure), vectorised over points × components. Depends on time only.
+    """
+
+    def __init__(self, field: WaveField):
+        super().__init__()
+        self.field = field
+        self.DeclareAbstractOutputPort(
+            "wave_field",
+            lambda: AbstractValue.Make(WaveSnapshot(field, 0.0)),
+            self._calc,
+            prerequisites_of_calc={self.time_ticket()},
+        )
+
+    def _calc(self, context, output):
+        output.set_value(WaveSnapshot(self.field, context.get_time()))
+
+    @staticmethod
+    def AddToBuilder(builder, field: WaveField) -> Waves:
+        return builder.AddNamedSystem("waves", Waves(field))
