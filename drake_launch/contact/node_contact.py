@@ -3,17 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_launch.hydro.panels import cross
-from drake_launch.contact.nodes import ContactLaw, ContactPair, pair_forces
+from drake_launch.contact.nodes import ContactLaw, ContactModel, ContactPair
 from drake_launch.plant.ports import (
     declare_pose_inputs,
     declare_spatial_force_output,
-    make_force,
-    pose_arrays,
-    velocity_arrays,
+    ForceList,
 )
 
 #: Entries of the `contact_summary` output port, in order.
@@ -45,72 +41,69 @@ class NodeContact(LeafSystem):
     def __init__(self, pairs: list[ContactPair], law: ContactLaw, module_index: int,
                  ramp_index: int, ship_index: int):
         super().__init__()
-        self.pairs = list(pairs)
+        self.model = ContactModel(pairs, law)
+        self.pairs = self.model.pairs
         self.law = law
         self.module_index = module_index
         self.ramp_index = ramp_index
         self.ship_index = ship_index
+        self.body_indices = self.model.body_indices
         self._poses, self._vels = declare_pose_inputs(self)
-        self.body_indices = sorted(
-            {p.nodes.body_index for p in pairs} | {p.patch.body_index for p in pairs}
-        )
-        prereq = {self.input_port_ticket(self._poses.get_index()),
-                  self.input_port_ticket(self._vels.get_index())}
-        self._cache = self.DeclareCacheEntry(
-            "contact", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
-            prerequisites_of_calc=prereq,
-        )
-        declare_spatial_force_output(self, self._calc_forces, [self._cache.ticket()])
+        prereq = [self.input_port_ticket(self._poses.get_index()),
+                  self.input_port_ticket(self._vels.get_index())]
+        declare_spatial_force_output(self, self._calc_forces, prereq)
         self.DeclareVectorOutputPort(
             "contact_summary", BasicVector(len(SUMMARY_FIELDS)), self._calc_summary,
-            prerequisites_of_calc={self._cache.ticket()},
+            prerequisites_of_calc=set(prereq),
         )
+        nb = len(self.body_indices)
+        self._R = np.zeros((nb, 3, 3))
+        self._p = np.zeros((nb, 3))
+        self._w = np.zeros((nb, 3))
+        self._v = np.zeros((nb, 3))
+        self._out = ForceList(self.body_indices)
 
     def evaluate(self, poses, vels):
-        """(forces {body_index: (f_W, m_Bo_W)}, per-pair results, summary vector)."""
-        kin = {}
-        for i in self.body_indices:
-            R, p = pose_arrays(poses[i])
-            w, v = velocity_arrays(vels[i])
-            kin[i] = (R, p, w, v)
-        total = {i: [np.zeros(3), np.zeros(3)] for i in self.body_indices}
-        results = []
-        s = np.zeros(len(SUMMARY_FIELDS))
-        for pair in self.pairs:
-            a, b = pair.nodes.body_index, pair.patch.body_index
-            r = pair_forces(pair, self.law, *kin[a], *kin[b])
-            results.append(r)
-            if not r.active.any():
-                continue
-            f = r.f_W[r.active]
-            pts = r.p_WN[r.active]
-            fsum = f.sum(axis=0)
-            total[a][0] += fsum
-            total[a][1] += cross(pts - kin[a][1], f).sum(axis=0)
-            total[b][0] -= fsum
-            total[b][1] -= cross(pts - kin[b][1], f).sum(axis=0)
-            nsum = r.normal.sum()
-            nact = float(r.active.sum())
-            if self.ramp_index in (a, b):
-                s[3] += nsum
-                s[5] += nact
-            if self.ship_index in (a, b):
-                s[4] += nsum
-                s[6] += nact
-            s[7] = max(s[7], r.normal.max())
-            s[8] = max(s[8], r.penetration.max())
-        s[0:3] = total[self.module_index][0] if self.module_index in total else 0.0
-        return total, results, s
+        """Kernel results (`ContactModel.evaluate`) for the plant's poses and velocities."""
+        for k, i in enumerate(self.body_indices):
+            X, V = poses[i], vels[i]
+            self._R[k] = X.rotation().matrix()
+            self._p[k] = X.translation()
+            self._w[k] = V.rotational()
+            self._v[k] = V.translational()
+        return self.model.evaluate(self._R, self._p, self._w, self._v)
 
-    def _calc_cache(self, context, value):
-        value.set_value(self.evaluate(self._poses.Eval(context), self._vels.Eval(context)))
+    def summary(self, results) -> np.ndarray:
+        """The `contact_summary` vector (SUMMARY_FIELDS) of kernel results."""
+        _, active, pen, N, _, wrench = results
+        s = np.zeros(len(SUMMARY_FIELDS))
+        slot = {b: k for k, b in enumerate(self.body_indices)}
+        if self.module_index in slot:
+            s[0:3] = wrench[slot[self.module_index], 3:]
+        for k, pair in enumerate(self.pairs):
+            sel = self.model.node_pair == k
+            bodies = (pair.nodes.body_index, pair.patch.body_index)
+            if self.ramp_index in bodies:
+                s[3] += N[sel].sum()
+                s[5] += active[sel].sum()
+            if self.ship_index in bodies:
+                s[4] += N[sel].sum()
+                s[6] += active[sel].sum()
+        s[7] = N.max() if N.size else 0.0
+        s[8] = pen.max() if pen.size else 0.0
+        return s
 
     def _calc_forces(self, context, output):
-        total, _, _ = self._cache.Eval(context)
-        output.set_value([make_force(i, fm[0], fm[1]) for i, fm in total.items()])
+        active, wrench = self.evaluate(self._poses.Eval(context), self._vels.Eval(context))[1::4]
+        if not active.any():
+            output.set_value([])
+            return
+        output.set_value(self._out.make(
+            [(i, wrench[k, 3:], wrench[k, :3]) for k, i in enumerate(self.body_indices)]))
 
     def _calc_summary(self, context, output):
-        output.SetFromVector(self._cache.Eval(context)[2])
+        output.SetFromVector(self.summary(
+            self.evaluate(self._poses.Eval(context), self._vels.Eval(context))))
 
     @staticmethod
     def AddToBuilder(builder, plant, pairs, law, module_index, ramp_index, ship_index):

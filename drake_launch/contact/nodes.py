@@ -26,8 +26,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-
-from drake_launch.hydro.panels import cross
+from numba import njit
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,44 +87,126 @@ class PairForces:
     f_W: np.ndarray  # (n, 3) force on the node body at each node
 
 
-def pair_forces(
-    pair: ContactPair,
-    law: ContactLaw,
-    R_WA: np.ndarray, p_WA: np.ndarray, w_WA: np.ndarray, v_WA: np.ndarray,
-    R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
-) -> PairForces:
-    """Contact forces of one node set (body A) against one patch (body B).
+@njit(cache=True)
+def _contact_kernel(nodes, node_pair, pair_a, pair_b, pair_R_BP, pair_p_BP, pair_box,
+                    R, p, w, v, E, Rmax, c, mu, vreg):
+    """All pairs in one compiled loop over the nodes (law in the module docstring).
 
-    Poses (R, p) and spatial velocities (w, v at the body origin) are in W.
+    Written with numba because there are only a few tens of nodes: as numpy expressions
+    the cost would be the ~40 array calls per pair, not the arithmetic.
+
+    Args:
+        nodes: (n, 3) node positions in their own body's frame.
+        node_pair: (n,) pair index of each node.
+        pair_a, pair_b: (P,) body slots (rows of R, p, w, v) of node body and patch body.
+        pair_R_BP, pair_p_BP: (P, 3, 3), (P, 3) patch frame in its body.
+        pair_box: (P, 5) x0, x1, y0, y1, depth_limit of each patch.
+        R, p, w, v: (nb, 3, 3), (nb, 3) x 3: pose and spatial velocity of each body slot.
+
+    Returns:
+        p_WN (n, 3), active (n,), penetration (n,), normal N (n,), force on the node body
+        f (n, 3), and wrench (nb, 6) = [moment about the body origin; force] on each slot.
     """
-    p_WN = pair.nodes.p_BN @ R_WA.T + p_WA
-    R_WP = R_WB @ pair.patch.R_BP
-    p_WP = R_WB @ pair.patch.p_BP + p_WB
-    q = (p_WN - p_WP) @ R_WP  # node positions in P
-    depth = -q[:, 2]
-    (x0, x1), (y0, y1) = pair.patch.x_range, pair.patch.y_range
-    active = (
-        (depth > 0.0)
-        & (depth < pair.patch.depth_limit)
-        & (q[:, 0] >= x0) & (q[:, 0] <= x1)
-        & (q[:, 1] >= y0) & (q[:, 1] <= y1)
-    )
-    n = R_WP[:, 2]
-    n_nodes = p_WN.shape[0]
-    f = np.zeros((n_nodes, 3))
-    N = np.zeros(n_nodes)
-    pen = np.where(active, depth, 0.0)
-    if active.any():
-        pa = p_WN[active]
-        v_node = v_WA + cross(w_WA, pa - p_WA)
-        v_patch = v_WB + cross(w_WB, pa - p_WB)
-        v_rel = v_node - v_patch
-        vn = v_rel @ n
-        RN = np.minimum(law.stiffness * depth[active], law.max_force)
-        Na = np.maximum(0.0, RN - law.damping * vn)
-        VT = v_rel - vn[:, None] * n
-        speed = np.sqrt((VT * VT).sum(axis=1) + law.regularisation_speed**2)
-        FT = -(law.friction * RN / speed)[:, None] * VT
-        f[active] = Na[:, None] * n + FT
-        N[active] = Na
-    return PairForces(p_WN=p_WN, active=active, penetration=pen, normal=N, f_W=f)
+    n = nodes.shape[0]
+    p_WN = np.empty((n, 3))
+    f = np.zeros((n, 3))
+    N = np.zeros(n)
+    pen = np.zeros(n)
+    active = np.zeros(n, np.bool_)
+    wrench = np.zeros((R.shape[0], 6))
+    R_WP = np.empty((3, 3))
+    p_WP = np.empty(3)
+    last = -1
+    for i in range(n):
+        k = node_pair[i]
+        a = pair_a[k]
+        b = pair_b[k]
+        if k != last:
+            for r in range(3):
+                p_WP[r] = p[b, r]
+                for col in range(3):
+                    acc = 0.0
+                    for m in range(3):
+                        acc += R[b, r, m] * pair_R_BP[k, m, col]
+                    R_WP[r, col] = acc
+                    p_WP[r] += R[b, r, col] * pair_p_BP[k, col]
+            last = k
+        for j in range(3):
+            p_WN[i, j] = (R[a, j, 0] * nodes[i, 0] + R[a, j, 1] * nodes[i, 1]
+                          + R[a, j, 2] * nodes[i, 2] + p[a, j])
+        nx, ny, nz = R_WP[0, 2], R_WP[1, 2], R_WP[2, 2]
+        dx = p_WN[i, 0] - p_WP[0]
+        dy = p_WN[i, 1] - p_WP[1]
+        dz = p_WN[i, 2] - p_WP[2]
+        qx = R_WP[0, 0] * dx + R_WP[1, 0] * dy + R_WP[2, 0] * dz
+        qy = R_WP[0, 1] * dx + R_WP[1, 1] * dy + R_WP[2, 1] * dz
+        depth = -(nx * dx + ny * dy + nz * dz)
+        if not (depth > 0.0 and depth < pair_box[k, 4] and qx >= pair_box[k, 0]
+                and qx <= pair_box[k, 1] and qy >= pair_box[k, 2] and qy <= pair_box[k, 3]):
+            continue
+        active[i] = True
+        pen[i] = depth
+        ax, ay, az = p_WN[i, 0] - p[a, 0], p_WN[i, 1] - p[a, 1], p_WN[i, 2] - p[a, 2]
+        bx, by, bz = p_WN[i, 0] - p[b, 0], p_WN[i, 1] - p[b, 1], p_WN[i, 2] - p[b, 2]
+        vrx = (v[a, 0] + w[a, 1] * az - w[a, 2] * ay) - (v[b, 0] + w[b, 1] * bz - w[b, 2] * by)
+        vry = (v[a, 1] + w[a, 2] * ax - w[a, 0] * az) - (v[b, 1] + w[b, 2] * bx - w[b, 0] * bz)
+        vrz = (v[a, 2] + w[a, 0] * ay - w[a, 1] * ax) - (v[b, 2] + w[b, 0] * by - w[b, 1] * bx)
+        vn = vrx * nx + vry * ny + vrz * nz
+        RN = min(E * depth, Rmax)
+        Ni = max(0.0, RN - c * vn)
+        tx, ty, tz = vrx - vn * nx, vry - vn * ny, vrz - vn * nz
+        speed = np.sqrt(tx * tx + ty * ty + tz * tz + vreg * vreg)
+        kf = mu * RN / speed
+        fx = Ni * nx - kf * tx
+        fy = Ni * ny - kf * ty
+        fz = Ni * nz - kf * tz
+        f[i, 0], f[i, 1], f[i, 2] = fx, fy, fz
+        N[i] = Ni
+        wrench[a, 0] += ay * fz - az * fy
+        wrench[a, 1] += az * fx - ax * fz
+        wrench[a, 2] += ax * fy - ay * fx
+        wrench[a, 3] += fx
+        wrench[a, 4] += fy
+        wrench[a, 5] += fz
+        wrench[b, 0] -= by * fz - bz * fy
+        wrench[b, 1] -= bz * fx - bx * fz
+        wrench[b, 2] -= bx * fy - by * fx
+        wrench[b, 3] -= fx
+        wrench[b, 4] -= fy
+        wrench[b, 5] -= fz
+    return p_WN, active, pen, N, f, wrench
+
+
+class ContactModel:
+    """The pairs and the law packed into arrays for `_contact_kernel`."""
+
+    def __init__(self, pairs: list[ContactPair], law: ContactLaw):
+        self.pairs = list(pairs)
+        self.law = law
+        self.body_indices = sorted(
+            {p.nodes.body_index for p in pairs} | {p.patch.body_index for p in pairs})
+        slot = {b: i for i, b in enumerate(self.body_indices)}
+        self.nodes = np.ascontiguousarray(np.concatenate([p.nodes.p_BN for p in pairs]))
+        self.node_pair = np.concatenate(
+            [np.full(p.nodes.p_BN.shape[0], k, np.int64) for k, p in enumerate(pairs)])
+        self.pair_a = np.array([slot[p.nodes.body_index] for p in pairs], np.int64)
+        self.pair_b = np.array([slot[p.patch.body_index] for p in pairs], np.int64)
+        self.pair_R_BP = np.ascontiguousarray([p.patch.R_BP for p in pairs], dtype=float)
+        self.pair_p_BP = np.ascontiguousarray([p.patch.p_BP for p in pairs], dtype=float)
+        self.pair_box = np.array([[*p.patch.x_range, *p.patch.y_range, p.patch.depth_limit]
+                                  for p in pairs], float)
+
+    def evaluate(self, R, p, w, v):
+        """Kernel results for body-slot kinematics R (nb,3,3), p, w, v (nb,3), in W."""
+        law = self.law
+        return _contact_kernel(self.nodes, self.node_pair, self.pair_a, self.pair_b,
+                               self.pair_R_BP, self.pair_p_BP, self.pair_box, R, p, w, v,
+                               law.stiffness, law.max_force, law.damping, law.friction,
+                               law.regularisation_speed)
+
+    def pair_forces(self, k: int, results) -> PairForces:
+        """Per-node results of pair k from `evaluate`'s output."""
+        p_WN, active, pen, N, f, _ = results
+        sel = self.node_pair == k
+        return PairForces(p_WN=p_WN[sel], active=active[sel], penetration=pen[sel],
+                          normal=N[sel], f_W=f[sel])

@@ -18,7 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_launch.plant.ports import declare_spatial_force_output, make_force
+from drake_launch.plant.ports import ForceList, declare_spatial_force_output
 
 
 def stop_torque(theta, theta_dot, lower, upper, k, c):
@@ -54,6 +54,7 @@ class RampStop(LeafSystem):
         self.q_index, self.v_index = q_index, v_index
         self.ramp_index, self.ship_index = ramp_index, ship_index
         self.lower, self.upper, self.k, self.c = lower, upper, k, c
+        self._out = ForceList([ramp_index, ship_index])
         self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
@@ -70,10 +71,13 @@ class RampStop(LeafSystem):
 
     def _calc(self, context, output):
         tau = self._torque(context)
+        if tau == 0.0:
+            output.set_value([])
+            return
         axis_W = self._poses.Eval(context)[self.ship_index].rotation().matrix()[:, 1]
         m = tau * axis_W
-        output.set_value([make_force(self.ramp_index, np.zeros(3), m),
-                          make_force(self.ship_index, np.zeros(3), -m)])
+        output.set_value(self._out.make([(self.ramp_index, np.zeros(3), m),
+                                         (self.ship_index, np.zeros(3), -m)]))
 
     def _calc_torque(self, context, output):
         output.SetAtIndex(0, self._torque(context))

@@ -13,16 +13,15 @@ faces included.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.hydro.panels import cross
-from drake_launch.hydro.wetted import WettedBody
+from drake_launch.hydro.wetted import WettedState
 from drake_launch.plant.ports import (
+    ForceList,
     declare_spatial_force_output,
-    make_force,
-    velocity_arrays,
 )
 from drake_launch.waves.field import WaveSnapshot
 
@@ -44,22 +43,60 @@ def panel_drag(
     return -0.5 * rho * area[:, None] * (C_F * vt[:, None] * VT + C_P * np.abs(vn)[:, None] * Vn)
 
 
+@njit(cache=True)
+def _drag_kernel(c, n, area, u, panel_body, w, v0, o, rho, CF, CP):
+    """Compiled sum of eq. (4) over the wetted panels of all hulls: per-body wrench
+    [moment about the body origin; force]. `panel_drag` is the vectorised statement of the
+    same law (the tests compare them)."""
+    wrench = np.zeros((o.shape[0], 6))
+    for k in range(c.shape[0]):
+        b = panel_body[k]
+        if CF[b] == 0.0 and CP[b] == 0.0:
+            continue
+        rx, ry, rz = c[k, 0] - o[b, 0], c[k, 1] - o[b, 1], c[k, 2] - o[b, 2]
+        vx = v0[b, 0] + w[b, 1] * rz - w[b, 2] * ry - u[k, 0]
+        vy = v0[b, 1] + w[b, 2] * rx - w[b, 0] * rz - u[k, 1]
+        vz = v0[b, 2] + w[b, 0] * ry - w[b, 1] * rx - u[k, 2]
+        nx, ny, nz = n[k, 0], n[k, 1], n[k, 2]
+        vn = vx * nx + vy * ny + vz * nz
+        tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
+        vt = np.sqrt(tx * tx + ty * ty + tz * tz)
+        q = -0.5 * rho * area[k]
+        fx = q * (CF[b] * vt * tx + CP[b] * abs(vn) * vn * nx)
+        fy = q * (CF[b] * vt * ty + CP[b] * abs(vn) * vn * ny)
+        fz = q * (CF[b] * vt * tz + CP[b] * abs(vn) * vn * nz)
+        wrench[b, 0] += ry * fz - rz * fy
+        wrench[b, 1] += rz * fx - rx * fz
+        wrench[b, 2] += rx * fy - ry * fx
+        wrench[b, 3] += fx
+        wrench[b, 4] += fy
+        wrench[b, 5] += fz
+    return wrench
+
+
 class PanelDrag(LeafSystem):
     """Friction and pressure drag on each hull.
 
     Input ports:
-        wetted_surface: list of ``WettedBody`` from `WettedSurface`.
+        wetted_surface: ``WettedState`` from `WettedSurface`.
         body_spatial_velocities: the plant's V_WB.
         wave_field: ``WaveSnapshot`` (the water velocity at the panel centroids).
 
     Output ports:
-        spatial_force: one ``ExternallyAppliedSpatialForce`` per hull, at Bo, in W.
+        spatial_force: one ``ExternallyAppliedSpatialForce`` per wetted hull, at Bo, in W.
     """
 
-    def __init__(self, rho: float):
+    def __init__(self, rho: float, bodies: list):
         super().__init__()
         self.rho = float(rho)
-        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make([]))
+        self.body_indices = [b.body_index for b in bodies]
+        self.C_F = np.array([b.C_F for b in bodies], float)
+        self.C_P = np.array([b.C_P for b in bodies], float)
+        self._out = ForceList(self.body_indices)
+        nb = len(bodies)
+        self._w = np.zeros((nb, 3))
+        self._v = np.zeros((nb, 3))
+        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
         self._vels = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
         )
@@ -72,31 +109,34 @@ class PanelDrag(LeafSystem):
             [self.input_port_ticket(p.get_index()) for p in (self._wetted, self._vels, self._waves)],
         )
 
-    def forces(self, wetted: list[WettedBody], vels, waves: WaveSnapshot):
-        out = []
-        for wb in wetted:
-            pan = wb.panels
-            if pan.is_dry or (wb.spec.C_F == 0 and wb.spec.C_P == 0):
-                out.append((wb.spec.body_index, np.zeros(3), np.zeros(3)))
-                continue
-            w, v0 = velocity_arrays(vels[wb.spec.body_index])
-            r = pan.wetted_centroid - wb.p_WBo
-            v = v0 + cross(w, r)
-            if not waves.is_still:
-                _, _, u = waves.kinematics(pan.wetted_centroid, want_velocity=True)
-                v = v - u
-            f = panel_drag(v, pan.unit_normal, pan.wetted_area, self.rho, wb.spec.C_F, wb.spec.C_P)
-            out.append((wb.spec.body_index, f.sum(axis=0), cross(r, f).sum(axis=0)))
-        return out
+    def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
+        """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W."""
+        w, v = self._w.copy(), self._v.copy()
+        for k, i in enumerate(self.body_indices):
+            V = vels[i]
+            w[k] = V.rotational()
+            v[k] = V.translational()
+        P = ws.panels
+        if waves.is_still:
+            u = np.zeros_like(P.wetted_centroid)
+        else:
+            _, _, u = waves.kinematics(P.wetted_centroid, want_velocity=True)
+        return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
+                            w, v, ws.p, self.rho, self.C_F, self.C_P)
 
     def _calc(self, context, output):
-        out = self.forces(self._wetted.Eval(context), self._vels.Eval(context),
-                          self._waves.Eval(context))
-        output.set_value([make_force(i, f, m) for i, f, m in out])
+        ws = self._wetted.Eval(context)
+        if ws.panels.is_dry:
+            output.set_value([])
+            return
+        W = self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context))
+        output.set_value(self._out.make(
+            [(i, W[k, 3:], W[k, :3]) for k, i in enumerate(self.body_indices)
+             if ws.wetted_area[k] > 0.0]))
 
     @staticmethod
     def AddToBuilder(builder, plant, wetted_surface, waves, rho: float) -> PanelDrag:
-        sys = builder.AddNamedSystem("panel_drag", PanelDrag(rho))
+        sys = builder.AddNamedSystem("panel_drag", PanelDrag(rho, wetted_surface.bodies))
         builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
                         sys.GetInputPort("wetted_surface"))
         builder.Connect(plant.get_body_spatial_velocities_output_port(),

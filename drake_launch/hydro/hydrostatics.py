@@ -12,21 +12,21 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.hydro.panels import integrate_linear_pressure
-from drake_launch.hydro.wetted import WettedBody
-from drake_launch.plant.ports import declare_spatial_force_output, make_force
+from drake_launch.hydro.panels import pressure_wrenches
+from drake_launch.hydro.wetted import WettedState
+from drake_launch.plant.ports import ForceList, declare_spatial_force_output
 from drake_launch.waves.field import WaveSnapshot
 
 
-def panel_pressures(wb: WettedBody, waves: WaveSnapshot, rho: float, g: float) -> np.ndarray:
+def panel_pressures(ws: WettedState, waves: WaveSnapshot, rho: float, g: float) -> np.ndarray:
     """(s, 3) gauge pressure [Pa] at the corners of the wetted sub-triangles.
 
     Still water: ρ g d (d ≥ 0 the corner's depth, zero on the cut edge). Waves: hydrostatic
     plus Froude–Krylov, ρ g (−z) + p_dyn(x) with Wheeler stretching (waves/field.py).
     """
-    sub = wb.panels.sub_vertices
+    sub = ws.panels.sub_vertices
     if waves.is_still:
-        return rho * g * wb.panels.sub_depths
+        return rho * g * ws.panels.sub_depths
     pts = sub.reshape(-1, 3)
     _, p_dyn, _ = waves.kinematics(pts, want_velocity=False)
     p = rho * g * (-pts[:, 2]) + p_dyn
@@ -38,20 +38,22 @@ class Hydrostatics(LeafSystem):
     """Hydrostatic (+ Froude–Krylov) pressure force on each hull.
 
     Input ports:
-        wetted_surface: list of ``WettedBody`` from `WettedSurface`.
+        wetted_surface: ``WettedState`` from `WettedSurface`.
         wave_field: ``WaveSnapshot`` from `Waves`.
 
     Output ports:
-        spatial_force: one ``ExternallyAppliedSpatialForce`` per hull, applied at the body
-            origin Bo (moment about Bo), expressed in W.
+        spatial_force: one ``ExternallyAppliedSpatialForce`` per wetted hull, applied at
+            the body origin Bo (moment about Bo), expressed in W.
     """
 
-    def __init__(self, rho: float, g: float, n_bodies: int):
+    def __init__(self, rho: float, g: float, bodies: list):
         super().__init__()
         self.rho = float(rho)
         self.g = float(g)
-        self.n_bodies = n_bodies
-        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make([]))
+        self.body_indices = [b.body_index for b in bodies]
+        self.fraction = np.array([b.displacement_fraction for b in bodies])
+        self._out = ForceList(self.body_indices)
+        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model())
         )
@@ -62,30 +64,27 @@ class Hydrostatics(LeafSystem):
              self.input_port_ticket(self._waves.get_index())],
         )
 
-    def forces(self, wetted: list[WettedBody], waves: WaveSnapshot):
-        """[(body_index, f_W, m_Bo_W)] for every hull."""
-        out = []
-        for wb in wetted:
-            if wb.panels.is_dry:
-                out.append((wb.spec.body_index, np.zeros(3), np.zeros(3)))
-                continue
-            p = panel_pressures(wb, waves, self.rho, self.g)
-            f, m = integrate_linear_pressure(
-                wb.panels.sub_vertices, wb.panels.sub_area_vectors, p, wb.p_WBo
-            )
-            s = wb.spec.displacement_fraction
-            out.append((wb.spec.body_index, s * f, s * m))
-        return out
+    def wrenches(self, ws: WettedState, waves: WaveSnapshot) -> np.ndarray:
+        """(nb, 6) [m_Bo; f] on each hull (W), scaled by its displacement fraction."""
+        p = panel_pressures(ws, waves, self.rho, self.g)
+        w = pressure_wrenches(ws.panels.sub_vertices, ws.panels.sub_area_vectors, p,
+                              ws.sub_body, ws.p)
+        return w * self.fraction[:, None]
 
     def _calc(self, context, output):
-        wetted = self._wetted.Eval(context)
-        waves = self._waves.Eval(context)
-        output.set_value([make_force(i, f, m) for i, f, m in self.forces(wetted, waves)])
+        ws = self._wetted.Eval(context)
+        if ws.panels.is_dry:
+            output.set_value([])
+            return
+        w = self.wrenches(ws, self._waves.Eval(context))
+        output.set_value(self._out.make(
+            [(i, w[k, 3:], w[k, :3]) for k, i in enumerate(self.body_indices)
+             if ws.wetted_area[k] > 0.0]))
 
     @staticmethod
     def AddToBuilder(builder, wetted_surface, waves, rho: float, g: float) -> Hydrostatics:
         sys = builder.AddNamedSystem(
-            "hydrostatics", Hydrostatics(rho, g, len(wetted_surface.bodies))
+            "hydrostatics", Hydrostatics(rho, g, wetted_surface.bodies)
         )
         builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
                         sys.GetInputPort("wetted_surface"))

@@ -1,7 +1,10 @@
 """Exact clipping of hull panels at the water surface and integration of linear pressure.
 
-Pure numpy functions, vectorised over all panels (no per-panel Python loop). Every vector
-is in the world frame W (CONVENTIONS.md) unless its name says otherwise.
+All hulls of the launch system form one `PanelSet`; every evaluation treats all their
+panels together, in compiled (numba) loops: the cut needs per-panel case logic and, at a
+few hundred panels, numpy's per-call overhead (~100 array operations per hull) would
+dominate the cost of a derivative evaluation. There is no per-panel Python loop. Every
+vector is in the world frame W (CONVENTIONS.md) unless its name says otherwise.
 
 Clipping (paper, "Hydrostatic and hydrodynamic forces": "the submerged part and the centre
 of the panel were to be calculated"): a triangle whose corners have depths d_i below the
@@ -28,6 +31,9 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numba import njit
+
+from drake_launch.geometry.hull import HullMesh
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -41,9 +47,81 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+@dataclasses.dataclass(frozen=True)
+class PanelSet:
+    """The panels of several rigid hulls, concatenated (each hull in its own body frame).
+
+    Attributes:
+        V_B: (nv, 3) vertices, each in the frame of its hull's body [m].
+        vertex_body: (nv,) hull (0 .. nb-1) of each vertex.
+        faces: (nf, 3) global vertex indices, outward winding.
+        face_body: (nf,) hull of each face.
+        S_B: (nf, 3) outward area vectors in the body frame [m²].
+        n_B: (nf, 3) outward unit normals in the body frame.
+        area: (nf,) panel areas [m²].
+    """
+
+    V_B: np.ndarray
+    vertex_body: np.ndarray
+    faces: np.ndarray
+    face_body: np.ndarray
+    S_B: np.ndarray
+    n_B: np.ndarray
+    area: np.ndarray
+
+    @property
+    def num_hulls(self) -> int:
+        return int(self.vertex_body.max()) + 1 if self.vertex_body.size else 0
+
+    @staticmethod
+    def from_hulls(hulls: list[HullMesh]) -> PanelSet:
+        V, vb, F, fb = [], [], [], []
+        off = 0
+        for k, h in enumerate(hulls):
+            V.append(h.vertices_B)
+            vb.append(np.full(len(h.vertices_B), k, np.int64))
+            F.append(h.faces + off)
+            fb.append(np.full(len(h.faces), k, np.int64))
+            off += len(h.vertices_B)
+        V = np.ascontiguousarray(np.concatenate(V), dtype=float)
+        F = np.ascontiguousarray(np.concatenate(F), dtype=np.int64)
+        T = V[F]
+        S = 0.5 * cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
+        A = np.sqrt((S * S).sum(axis=1))
+        return PanelSet(V, np.concatenate(vb), F, np.concatenate(fb), S,
+                        np.ascontiguousarray(S / A[:, None]), A)
+
+
+@njit(cache=True)
+def _place_kernel(V_B, vertex_body, S_B, n_B, face_body, R, p):
+    """Vertices, area vectors and normals of every hull in W for body poses R, p."""
+    nv = V_B.shape[0]
+    nf = S_B.shape[0]
+    V_W = np.empty((nv, 3))
+    S_W = np.empty((nf, 3))
+    n_W = np.empty((nf, 3))
+    for i in range(nv):
+        b = vertex_body[i]
+        for j in range(3):
+            V_W[i, j] = (R[b, j, 0] * V_B[i, 0] + R[b, j, 1] * V_B[i, 1]
+                         + R[b, j, 2] * V_B[i, 2] + p[b, j])
+    for f in range(nf):
+        b = face_body[f]
+        for j in range(3):
+            S_W[f, j] = R[b, j, 0] * S_B[f, 0] + R[b, j, 1] * S_B[f, 1] + R[b, j, 2] * S_B[f, 2]
+            n_W[f, j] = R[b, j, 0] * n_B[f, 0] + R[b, j, 1] * n_B[f, 1] + R[b, j, 2] * n_B[f, 2]
+    return V_W, S_W, n_W
+
+
+def place(panels: PanelSet, R: np.ndarray, p: np.ndarray):
+    """(V_W, S_W, n_W) of all hulls for poses R (nb, 3, 3), p (nb, 3) of their bodies."""
+    return _place_kernel(panels.V_B, panels.vertex_body, panels.S_B, panels.n_B,
+                         panels.face_body, R, p)
+
+
 @dataclasses.dataclass
 class WettedPanels:
-    """Wetted parts of the panels of one hull, in W.
+    """Wetted parts of a set of panels, in W.
 
     The wetted surface is a flat list of sub-triangles (whole panels where all three
     corners are wet, one or two pieces of a panel cut by the surface), plus one row per
@@ -53,7 +131,8 @@ class WettedPanels:
         sub_vertices: (s, 3, 3) sub-triangle corners [m].
         sub_depths: (s, 3) depth below the surface at those corners [m] (≥ 0; 0 on a cut).
         sub_area_vectors: (s, 3) outward area vectors S = A n [m²].
-        panel_index: (m,) original index of each wetted panel.
+        sub_panel: (s,) row in the per-panel arrays below of each sub-triangle's panel.
+        panel_index: (m,) original (PanelSet) index of each wetted panel.
         wetted_area: (m,) wetted area of each wetted panel [m²].
         wetted_centroid: (m, 3) centroid of each panel's wetted part [m].
         unit_normal: (m, 3) outward unit normal of each wetted panel.
@@ -62,6 +141,7 @@ class WettedPanels:
     sub_vertices: np.ndarray
     sub_depths: np.ndarray
     sub_area_vectors: np.ndarray
+    sub_panel: np.ndarray
     panel_index: np.ndarray
     wetted_area: np.ndarray
     wetted_centroid: np.ndarray
@@ -75,50 +155,132 @@ class WettedPanels:
     def is_dry(self) -> bool:
         return self.panel_index.size == 0
 
-    @staticmethod
-    def empty() -> "WettedPanels":
-        z = np.zeros
-        return WettedPanels(z((0, 3, 3)), z((0, 3)), z((0, 3)), z(0, dtype=np.int64), z(0),
-                            z((0, 3)), z((0, 3)))
+
+@njit(cache=True)
+def _cut_edge(pa, pb, da, db, out):
+    """Point on segment a-b where the linear depth interpolant vanishes (da, db differ in sign)."""
+    t = da / (da - db)
+    for j in range(3):
+        out[j] = pa[j] + t * (pb[j] - pa[j])
 
 
-def cut_partial(P: np.ndarray, d: np.ndarray):
-    """Clip triangles that have one or two wet corners.
-
-    Args:
-        P: (n, 3, 3) corners [m] (outward winding); d: (n, 3) corner depths, positive wet,
-            with 1 or 2 positive entries per row.
-
-    Returns:
-        (sub (n, 2, 3, 3), sub_depths (n, 2, 3)): a tip triangle and a degenerate one
-        (one wet corner) or the two halves of the wetted quadrilateral (two wet corners),
-        each with the panel's winding.
-    """
-    w = d > 0.0
-    k = w.sum(axis=1)
-    # Roll so that corner 0 is the odd one out: the wet corner (k = 1), the dry one (k = 2).
-    # Cyclic rolling keeps the outward winding.
-    r = np.where(k == 1, np.argmax(w, axis=1), np.argmax(~w, axis=1))
-    idx = (r[:, None] + np.arange(3)) % 3
-    Q = np.take_along_axis(P, idx[:, :, None], axis=1)
-    e = np.take_along_axis(d, idx, axis=1)
-    q0, q1, q2 = Q[:, 0], Q[:, 1], Q[:, 2]
-    e0, e1, e2 = e[:, 0], e[:, 1], e[:, 2]
-    # Where the depth interpolant vanishes on edges 0-1 and 0-2 (corners differ in sign).
-    I01 = q0 + (e0 / (e0 - e1))[:, None] * (q1 - q0)
-    I02 = q0 + (e0 / (e0 - e2))[:, None] * (q2 - q0)
-    one = (k == 1)[:, None]
-    zero = np.zeros_like(e0)
-    # k = 1: (q0, I01, I02) and a degenerate triangle; k = 2: (I01, q1, q2), (I01, q2, I02).
-    a = np.where(one, q0, I01)
-    b = np.where(one, I01, q1)
-    c = np.where(one, I02, q2)
-    sub1 = np.stack([a, b, c], axis=1)
-    sub2 = np.stack([I01, np.where(one, I01, q2), np.where(one, I01, I02)], axis=1)
-    d1 = np.stack([np.where(one[:, 0], e0, 0.0), np.where(one[:, 0], 0.0, e1),
-                   np.where(one[:, 0], 0.0, e2)], axis=1)
-    d2 = np.stack([zero, np.where(one[:, 0], 0.0, e2), zero], axis=1)
-    return np.stack([sub1, sub2], axis=1), np.stack([d1, d2], axis=1)
+@njit(cache=True)
+def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
+    """Compiled loop of `wet_panels` (see there)."""
+    nf = faces.shape[0]
+    sub = np.empty((2 * nf, 3, 3))
+    subd = np.empty((2 * nf, 3))
+    subS = np.empty((2 * nf, 3))
+    subp = np.empty(2 * nf, np.int64)
+    index = np.empty(nf, np.int64)
+    wa = np.empty(nf)
+    wc = np.empty((nf, 3))
+    wn = np.empty((nf, 3))
+    ns = 0
+    nw = 0
+    d = np.empty(3)
+    q = np.empty((3, 3))
+    e = np.empty(3)
+    i01 = np.empty(3)
+    i02 = np.empty(3)
+    for f in range(nf):
+        nwet = 0
+        for c in range(3):
+            d[c] = depth_v[faces[f, c]]
+            if d[c] > 0.0:
+                nwet += 1
+        if nwet == 0:
+            continue
+        if nwet == 3:
+            for c in range(3):
+                for j in range(3):
+                    sub[ns, c, j] = V_W[faces[f, c], j]
+                subd[ns, c] = d[c]
+            for j in range(3):
+                subS[ns, j] = S_W[f, j]
+                wc[nw, j] = (sub[ns, 0, j] + sub[ns, 1, j] + sub[ns, 2, j]) / 3.0
+                wn[nw, j] = n_W[f, j]
+            subp[ns] = nw
+            wa[nw] = area[f]
+            index[nw] = f
+            ns += 1
+            nw += 1
+            continue
+        # Roll so that corner 0 is the odd one out (the only wet corner when nwet = 1, the
+        # only dry one when nwet = 2); cyclic rolling keeps the outward winding.
+        r = 0
+        for c in range(3):
+            if (d[c] > 0.0) == (nwet == 1):
+                r = c
+                break
+        for c in range(3):
+            cc = (r + c) % 3
+            e[c] = d[cc]
+            for j in range(3):
+                q[c, j] = V_W[faces[f, cc], j]
+        _cut_edge(q[0], q[1], e[0], e[1], i01)
+        _cut_edge(q[0], q[2], e[0], e[2], i02)
+        s0 = ns
+        if nwet == 1:
+            # Tip triangle (q0, I01, I02).
+            for j in range(3):
+                sub[ns, 0, j] = q[0, j]
+                sub[ns, 1, j] = i01[j]
+                sub[ns, 2, j] = i02[j]
+            subd[ns, 0] = e[0]
+            subd[ns, 1] = 0.0
+            subd[ns, 2] = 0.0
+            ns += 1
+        else:
+            # Quadrilateral (I01, q1, q2, I02) as (I01, q1, q2) and (I01, q2, I02).
+            for j in range(3):
+                sub[ns, 0, j] = i01[j]
+                sub[ns, 1, j] = q[1, j]
+                sub[ns, 2, j] = q[2, j]
+                sub[ns + 1, 0, j] = i01[j]
+                sub[ns + 1, 1, j] = q[2, j]
+                sub[ns + 1, 2, j] = i02[j]
+            subd[ns, 0] = 0.0
+            subd[ns, 1] = e[1]
+            subd[ns, 2] = e[2]
+            subd[ns + 1, 0] = 0.0
+            subd[ns + 1, 1] = e[2]
+            subd[ns + 1, 2] = 0.0
+            ns += 2
+        atot = 0.0
+        for j in range(3):
+            wc[nw, j] = 0.0
+        for k in range(s0, ns):
+            ax = sub[k, 1, 0] - sub[k, 0, 0]
+            ay = sub[k, 1, 1] - sub[k, 0, 1]
+            az = sub[k, 1, 2] - sub[k, 0, 2]
+            bx = sub[k, 2, 0] - sub[k, 0, 0]
+            by = sub[k, 2, 1] - sub[k, 0, 1]
+            bz = sub[k, 2, 2] - sub[k, 0, 2]
+            sx = 0.5 * (ay * bz - az * by)
+            sy = 0.5 * (az * bx - ax * bz)
+            sz = 0.5 * (ax * by - ay * bx)
+            subS[k, 0] = sx
+            subS[k, 1] = sy
+            subS[k, 2] = sz
+            subp[k] = nw
+            a = np.sqrt(sx * sx + sy * sy + sz * sz)
+            atot += a
+            for j in range(3):
+                wc[nw, j] += a * (sub[k, 0, j] + sub[k, 1, j] + sub[k, 2, j]) / 3.0
+        if atot > 0.0:
+            for j in range(3):
+                wc[nw, j] /= atot
+        else:
+            for j in range(3):
+                wc[nw, j] = q[0, j]
+        for j in range(3):
+            wn[nw, j] = n_W[f, j]
+        wa[nw] = atot
+        index[nw] = f
+        nw += 1
+    return (sub[:ns], subd[:ns], subS[:ns], subp[:ns], index[:nw], wa[:nw], wc[:nw],
+            wn[:nw])
 
 
 def wet_panels(
@@ -129,42 +291,25 @@ def wet_panels(
     n_W: np.ndarray,
     area: np.ndarray,
 ) -> WettedPanels:
-    """The wetted surface of a hull whose vertices are at V_W with depths vertex_depth.
+    """The wetted surface of panels whose vertices are at V_W with depths vertex_depth.
+
+    A panel with three wet corners is kept whole; one with one wet corner gives its tip
+    triangle; one with two gives the wetted quadrilateral as two triangles; the cut points
+    are where the linear interpolant of the depth vanishes on the panel's edges.
 
     Args:
         V_W: (nv, 3) vertex positions in W [m].
         faces: (nf, 3) vertex indices (outward winding).
         vertex_depth: (nv,) depth of each vertex below the local water surface [m]
-            (positive wet); the surface is where its linear interpolant vanishes.
+            (positive wet).
         S_W: (nf, 3) outward area vectors of the whole panels in W [m²].
         n_W: (nf, 3) outward unit normals in W.
         area: (nf,) panel areas [m²].
     """
-    d = vertex_depth[faces]
-    wet = d > 0.0
-    k = wet.sum(axis=1)
-    full = np.flatnonzero(k == 3)
-    part = np.flatnonzero((k > 0) & (k < 3))
-    if full.size == 0 and part.size == 0:
-        return WettedPanels.empty()
-    P_full = V_W[faces[full]]
-    if part.size:
-        sub, sub_d = cut_partial(V_W[faces[part]], d[part])
-        S_sub = 0.5 * cross(sub[:, :, 1] - sub[:, :, 0], sub[:, :, 2] - sub[:, :, 0])
-        A_sub = np.sqrt((S_sub * S_sub).sum(axis=2))
-        A_part = A_sub.sum(axis=1)
-        c_part = (A_sub[:, :, None] * sub.mean(axis=2)).sum(axis=1) / np.where(
-            A_part > 0, A_part, 1.0)[:, None]
-        sub_vertices = np.concatenate([P_full, sub.reshape(-1, 3, 3)])
-        sub_depths = np.concatenate([d[full], sub_d.reshape(-1, 3)])
-        sub_S = np.concatenate([S_W[full], S_sub.reshape(-1, 3)])
-        index = np.concatenate([full, part])
-        wa = np.concatenate([area[full], A_part])
-        wc = np.concatenate([P_full.mean(axis=1), c_part])
-    else:
-        sub_vertices, sub_depths, sub_S = P_full, d[full], S_W[full]
-        index, wa, wc = full, area[full], P_full.mean(axis=1)
-    return WettedPanels(sub_vertices, sub_depths, sub_S, index, wa, wc, n_W[index])
+    c = np.ascontiguousarray
+    return WettedPanels(*_clip_kernel(c(V_W, dtype=float), c(vertex_depth, dtype=float),
+                                      c(faces, dtype=np.int64), c(S_W, dtype=float),
+                                      c(n_W, dtype=float), c(area, dtype=float)))
 
 
 def clip_triangles(triangles_W: np.ndarray, depths: np.ndarray) -> WettedPanels:
@@ -182,32 +327,68 @@ def clip_triangles(triangles_W: np.ndarray, depths: np.ndarray) -> WettedPanels:
                       S / A[:, None], A)
 
 
+@njit(cache=True)
+def _pressure_kernel(sub, S, p, sub_body, origins):
+    """Per-body wrench [moment about the body origin; force] of linear panel pressure."""
+    wrench = np.zeros((origins.shape[0], 6))
+    for k in range(sub.shape[0]):
+        b = sub_body[k]
+        ps = p[k, 0] + p[k, 1] + p[k, 2]
+        # first = sum_i p_i r_i + (sum_i p_i)(sum_i r_i), r relative to the body origin
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        for c in range(3):
+            fx += (p[k, c] + ps) * (sub[k, c, 0] - origins[b, 0])
+            fy += (p[k, c] + ps) * (sub[k, c, 1] - origins[b, 1])
+            fz += (p[k, c] + ps) * (sub[k, c, 2] - origins[b, 2])
+        sx, sy, sz = S[k, 0], S[k, 1], S[k, 2]
+        wrench[b, 0] -= (fy * sz - fz * sy) / 12.0
+        wrench[b, 1] -= (fz * sx - fx * sz) / 12.0
+        wrench[b, 2] -= (fx * sy - fy * sx) / 12.0
+        wrench[b, 3] -= sx * ps / 3.0
+        wrench[b, 4] -= sy * ps / 3.0
+        wrench[b, 5] -= sz * ps / 3.0
+    return wrench
+
+
+def pressure_wrenches(sub_vertices, sub_area_vectors, sub_pressures, sub_body, origins):
+    """(nb, 6) [m_Bo; f] of a pressure linear over each sub-triangle, per body.
+
+    Args:
+        sub_vertices: (s, 3, 3) corners r_i in W [m].
+        sub_area_vectors: (s, 3) outward area vectors S = A n [m²].
+        sub_pressures: (s, 3) gauge pressure at the corners [Pa].
+        sub_body: (s,) body (row of origins) of each sub-triangle.
+        origins: (nb, 3) points about which the moments are taken [m].
+    """
+    c = np.ascontiguousarray
+    return _pressure_kernel(c(sub_vertices, dtype=float), c(sub_area_vectors, dtype=float),
+                            c(sub_pressures, dtype=float), c(sub_body, dtype=np.int64),
+                            c(origins, dtype=float).reshape(-1, 3))
+
+
 def integrate_linear_pressure(
     sub_vertices: np.ndarray,
     sub_area_vectors: np.ndarray,
     sub_pressures: np.ndarray,
     p_WO: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Force and moment of a pressure field linear over each sub-triangle.
-
-    Args:
-        sub_vertices: (s, 3, 3) corners r_i in W [m].
-        sub_area_vectors: (s, 3) outward area vectors S = A n [m²].
-        sub_pressures: (s, 3) gauge pressure at the corners [Pa].
-        p_WO: (3,) point O about which the moment is taken [m].
+    """Force and moment about p_WO of a pressure linear over each sub-triangle (one body).
 
     Returns:
         (f_W, m_O_W): total force [N] and moment about O [N m], both in W (module
         docstring for the formulas).
     """
-    r = sub_vertices - p_WO
-    psum = sub_pressures.sum(axis=1)
-    f = -(sub_pressures.sum(axis=1) @ sub_area_vectors) / 3.0
-    first = np.einsum("sk,skj->sj", sub_pressures, r) + psum[:, None] * r.sum(axis=1)
-    m = -cross(first, sub_area_vectors).sum(axis=0) / 12.0
-    return f, m
+    w = pressure_wrenches(sub_vertices, sub_area_vectors, sub_pressures,
+                          np.zeros(len(sub_vertices), np.int64), p_WO)
+    return w[0, 3:], w[0, :3]
 
 
-def transform_points(R_WB: np.ndarray, p_WBo: np.ndarray, p_B: np.ndarray) -> np.ndarray:
-    """p_W = R_WB p_B + p_WBo for points of any leading shape (..., 3)."""
-    return p_B @ R_WB.T + p_WBo
+@njit(cache=True)
+def per_body_sum(values, body, nb):
+    """(nb,) sums of values (n,) grouped by body (n,)."""
+    out = np.zeros(nb)
+    for i in range(values.shape[0]):
+        out[body[i]] += values[i]
+    return out

@@ -1,7 +1,8 @@
 """`WettedSurface`: clips every hull at the instantaneous water surface, once per evaluation.
 
 Hydrostatics, drag, added mass and slamming all need the wetted part of the same panels;
-computing it in one cached output keeps each of those systems to its own physics.
+computing it in one cached output keeps each of those systems to its own physics. All
+hulls are one `PanelSet` and are clipped together.
 """
 
 from __future__ import annotations
@@ -10,26 +11,63 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.hydro.bodies import HydroBody
-from drake_launch.hydro.panels import WettedPanels, cross, wet_panels
-from drake_launch.plant.ports import declare_pose_inputs, pose_arrays
+from drake_launch.hydro.panels import PanelSet, WettedPanels, per_body_sum, place, wet_panels
+from drake_launch.plant.ports import declare_pose_inputs
 from drake_launch.waves.field import WaveSnapshot
 
 
 @dataclasses.dataclass
-class WettedBody:
-    """The wetted surface of one hull at one instant, all in W."""
+class WettedState:
+    """The wetted surface of all hulls at one instant, in W.
 
-    spec: HydroBody
-    R_WB: np.ndarray
-    p_WBo: np.ndarray
+    Attributes:
+        bodies: the hulls (HydroBody), in PanelSet order.
+        R, p: (nb, 3, 3), (nb, 3) pose of each hull's body (R_WB, p_WBo).
+        V_W: (nv, 3) all hull vertices in W.
+        panels: the wetted panels of all hulls together.
+        panel_body: (m,) hull of each wetted panel; sub_body: (s,) of each sub-triangle.
+        wetted_area: (nb,) wetted area of each hull [m²].
+    """
+
+    bodies: list
+    R: np.ndarray
+    p: np.ndarray
+    V_W: np.ndarray
     panels: WettedPanels
+    panel_body: np.ndarray
+    sub_body: np.ndarray
+    wetted_area: np.ndarray
 
-    @property
-    def wetted_area(self) -> float:
-        return self.panels.total_wetted_area
+    def hull(self, k: int) -> WettedPanels:
+        """The wetted panels of hull k alone."""
+        sel_p = self.panel_body == k
+        rows = np.flatnonzero(sel_p)
+        remap = -np.ones(self.panel_body.size, np.int64)
+        remap[rows] = np.arange(rows.size)
+        sel_s = self.sub_body == k
+        P = self.panels
+        return WettedPanels(P.sub_vertices[sel_s], P.sub_depths[sel_s],
+                            P.sub_area_vectors[sel_s], remap[P.sub_panel[sel_s]],
+                            P.panel_index[sel_p], P.wetted_area[sel_p],
+                            P.wetted_centroid[sel_p], P.unit_normal[sel_p])
+
+
+def wet_hulls(panel_set: PanelSet, bodies: list, R: np.ndarray, p: np.ndarray,
+              waves: WaveSnapshot) -> WettedState:
+    """Clip all hulls with body poses R, p at the water surface of ``waves``."""
+    V_W, S_W, n_W = place(panel_set, R, p)
+    if waves.is_still:
+        depth_v = -V_W[:, 2]
+    else:
+        depth_v = waves.elevation(V_W) - V_W[:, 2]
+    panels = wet_panels(V_W, panel_set.faces, depth_v, S_W, n_W, panel_set.area)
+    panel_body = panel_set.face_body[panels.panel_index]
+    nb = len(bodies)
+    return WettedState(bodies, R, p, V_W, panels, panel_body, panel_body[panels.sub_panel],
+                       per_body_sum(panels.wetted_area, panel_body, nb))
 
 
 class WettedSurface(LeafSystem):
@@ -40,67 +78,49 @@ class WettedSurface(LeafSystem):
         wave_field: ``WaveSnapshot`` from the `Waves` system (still water has none).
 
     Output ports:
-        wetted_surface: list of ``WettedBody`` (one per hull, in the order given).
-        wetted_area: vector, wetted area of each hull [m²].
+        wetted_surface: ``WettedState`` of all hulls.
+        wetted_area: vector, wetted area of each hull [m²] (in the order given).
     """
 
     def __init__(self, bodies: list[HydroBody]):
         super().__init__()
         self.bodies = list(bodies)
+        self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
+        self.body_indices = [b.body_index for b in self.bodies]
+        self._R = np.zeros((len(bodies), 3, 3))
+        self._p = np.zeros((len(bodies), 3))
         self._poses, _ = declare_pose_inputs(self, with_velocities=False)
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model())
         )
-        # Rigid hulls: panel area vectors, normals and areas are fixed in B.
-        self._hulls = []
-        for b in self.bodies:
-            T = b.hull.triangles_B
-            S_B = 0.5 * cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
-            A = np.sqrt((S_B * S_B).sum(axis=1))
-            self._hulls.append((b.hull.vertices_B, b.hull.faces, S_B, S_B / A[:, None], A))
         prereq = {
             self.input_port_ticket(self._poses.get_index()),
             self.input_port_ticket(self._waves.get_index()),
         }
-        self._cache = self.DeclareCacheEntry(
-            "wetted",
-            ValueProducer(lambda: AbstractValue.Make([]), self._calc_wetted),
-            prerequisites_of_calc=prereq,
-        )
-        self.DeclareAbstractOutputPort(
+        self._surface = self.DeclareAbstractOutputPort(
             "wetted_surface",
-            lambda: AbstractValue.Make([]),
-            lambda ctx, out: out.set_value(self._cache.Eval(ctx)),
-            prerequisites_of_calc={self._cache.ticket()},
+            lambda: AbstractValue.Make(None),
+            self._calc_wetted,
+            prerequisites_of_calc=prereq,
         )
         self.DeclareVectorOutputPort(
             "wetted_area",
             BasicVector(len(self.bodies)),
             self._calc_area,
-            prerequisites_of_calc={self._cache.ticket()},
+            prerequisites_of_calc=prereq,
         )
 
     def _calc_wetted(self, context, value):
         poses = self._poses.Eval(context)
-        waves: WaveSnapshot = self._waves.Eval(context)
-        out = []
-        for spec, (V_B, faces, S_B, n_B, A) in zip(self.bodies, self._hulls):
-            R, p = pose_arrays(poses[spec.body_index])
-            V_W = V_B @ R.T + p
-            if waves.is_still:
-                depth_v = -V_W[:, 2]
-            else:
-                depth_v = waves.elevation(V_W) - V_W[:, 2]
-            if depth_v.max() <= 0.0:
-                panels = WettedPanels.empty()
-            else:
-                panels = wet_panels(V_W, faces, depth_v, S_B @ R.T, n_B @ R.T, A)
-            out.append(WettedBody(spec, R, p, panels))
-        value.set_value(out)
+        R, p = self._R.copy(), self._p.copy()
+        for k, i in enumerate(self.body_indices):
+            X = poses[i]
+            R[k] = X.rotation().matrix()
+            p[k] = X.translation()
+        value.set_value(wet_hulls(self.panel_set, self.bodies, R, p, self._waves.Eval(context)))
 
     def _calc_area(self, context, output):
-        wetted = self._cache.Eval(context)
-        output.SetFromVector(np.array([w.wetted_area for w in wetted]))
+        output.SetFromVector(self._surface.Eval(context).wetted_area)
 
     @staticmethod
     def AddToBuilder(builder, plant, waves, bodies: list[HydroBody]) -> WettedSurface:

@@ -61,15 +61,15 @@ def render_figures(result) -> dict[str, bytes]:
     xs_all = []
     for j, i in enumerate(idx):
         col = cmap(j / max(len(idx) - 1, 1))
-        Xm = result.poses["module"][i]
         Xr = result.poses["ramp"][i]
-        pm = _outline_xz(lay.module_hull.vertices_B, Xm)
         pr = _outline_xz(lay.ramp_structure.vertices_B, Xr)
         pp = _outline_xz(lay.pontoon_hull.vertices_B, Xr @ X_RP)
-        ax.plot(pm[:, 0], pm[:, 1], color=col, lw=1.0)
         ax.plot(pr[:, 0], pr[:, 1], color=col, lw=0.6, ls="--")
         ax.plot(pp[:, 0], pp[:, 1], color=col, lw=0.6, ls=":")
-        xs_all.append(pm[:, 0])
+        if "module" in result.poses:
+            pm = _outline_xz(lay.module_hull.vertices_B, result.poses["module"][i])
+            ax.plot(pm[:, 0], pm[:, 1], color=col, lw=1.0)
+            xs_all.append(pm[:, 0])
     xs = np.concatenate(xs_all + [np.array([-3.0, s.ramp.length + 3.0])])
     x_lo, x_hi = xs.min() - 2.0, xs.max() + 2.0
     wf = result.wave_field

@@ -78,6 +78,8 @@ class LaunchDiagram:
         if self.hinge is not None:
             self.hinge.set_angle(pc, math.radians(s.initial.ramp_angle_deg))
             self.hinge.set_angular_rate(pc, s.initial.ramp_angular_velocity)
+        if "module" not in self.bodies:
+            return
         module = self.bodies["module"]
         self.plant.SetFreeBodyPose(pc, module, initial_module_pose(s, self.layout))
         mi = s.initial.module
@@ -141,8 +143,15 @@ def contact_pairs(layout: Layout, s: Scenario, module_i: int, ramp_i: int, ship_
     ]
 
 
-def make_launch_diagram(s: Scenario) -> LaunchDiagram:
-    """Build the launch Diagram for scenario ``s`` (see the module docstring)."""
+def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
+    """Build the launch Diagram for scenario ``s`` (see the module docstring).
+
+    Args:
+        s: the scenario.
+        extra_forces: callables ``f(builder, plant, bodies) -> system`` adding a system
+            whose `spatial_force` output joins the others (a test load, a user's own
+            force); ``bodies`` maps body names to the plant's bodies.
+    """
     layout = make_layout(s)
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
@@ -151,7 +160,8 @@ def make_launch_diagram(s: Scenario) -> LaunchDiagram:
     parser = Parser(plant)
     parser.package_map().AddPackageXml(str(model_dir / "package.xml"))
     (instance,) = parser.AddModels(str(model_dir / sdf.MODEL_FILE))
-    bodies = {n: plant.GetBodyByName(n, instance) for n in ("ship", "ramp", "pontoon", "module")}
+    names = ("ship", "ramp", "pontoon") + (("module",) if s.module.present else ())
+    bodies = {n: plant.GetBodyByName(n, instance) for n in names}
     if s.ship.motion == "fixed":
         plant.WeldFrames(plant.world_frame(), bodies["ship"].body_frame(), X_WS_at_rest(s))
     hinge = None
@@ -159,7 +169,8 @@ def make_launch_diagram(s: Scenario) -> LaunchDiagram:
         hinge = plant.GetJointByName("ramp_hinge", instance)
         hinge.set_default_angle(math.radians(s.initial.ramp_angle_deg))
     plant.Finalize()
-    plant.SetDefaultFloatingBaseBodyPose(bodies["module"], initial_module_pose(s, layout))
+    if s.module.present:
+        plant.SetDefaultFloatingBaseBodyPose(bodies["module"], initial_module_pose(s, layout))
 
     idx = {n: int(b.index()) for n, b in bodies.items()}
     field = wave_field_for(s)
@@ -171,6 +182,8 @@ def make_launch_diagram(s: Scenario) -> LaunchDiagram:
         hydro_bodies = [
             HydroBody("module", idx["module"], layout.module_hull, 1.0,
                       s.module.friction_drag_coefficient, s.module.pressure_drag_coefficient),
+        ] if s.module.present else []
+        hydro_bodies += [
             HydroBody("pontoon", idx["pontoon"], layout.pontoon_hull, 1.0,
                       s.pontoon.friction_drag_coefficient,
                       s.pontoon.pressure_drag_coefficient),
@@ -188,7 +201,7 @@ def make_launch_diagram(s: Scenario) -> LaunchDiagram:
             systems["panel_drag"] = PanelDrag.AddToBuilder(
                 builder, plant, wetted, systems["waves"], env.water_density)
             forces.append(systems["panel_drag"])
-    if s.effects.contact:
+    if s.effects.contact and s.module.present:
         c = s.contact
         law = ContactLaw(c.stiffness, c.max_force, c.damping, c.friction,
                          c.regularisation_speed)
@@ -202,6 +215,10 @@ def make_launch_diagram(s: Scenario) -> LaunchDiagram:
             math.radians(s.ramp.min_angle_deg), math.radians(s.ramp.max_angle_deg),
             s.ramp.stop_stiffness, s.ramp.stop_damping)
         forces.append(systems["ramp_stop"])
+    for make in extra_forces:
+        extra = make(builder, plant, bodies)
+        systems[extra.get_name()] = extra
+        forces.append(extra)
     if forces:
         mux = builder.AddNamedSystem("force_multiplexer",
                                      ExternallyAppliedSpatialForceMultiplexer(len(forces)))

@@ -50,3 +50,31 @@ def make_force(body_index: int, f_W: np.ndarray, m_Bo_W: np.ndarray) -> External
     F.p_BoBq_B = np.zeros(3)
     F.F_Bq_W = SpatialForce(np.asarray(m_Bo_W, float), np.asarray(f_W, float))
     return F
+
+
+class ForceList:
+    """Reusable ExternallyAppliedSpatialForce objects, one per body, for an output port.
+
+    Building a new force object costs a few microseconds through pybind; a force system
+    evaluated thousands of times per simulated second reuses its objects and leaves out the
+    bodies whose wrench is exactly zero (a dry hull, a node set out of contact).
+    """
+
+    def __init__(self, body_indices):
+        self._forces = {}
+        for i in map(int, body_indices):
+            F = ExternallyAppliedSpatialForce()
+            F.body_index = BodyIndex(int(i))
+            F.p_BoBq_B = np.zeros(3)
+            F.F_Bq_W = SpatialForce(np.zeros(6))
+            self._forces[i] = F
+
+    def make(self, wrenches) -> list:
+        """List for the output port from [(body_index, f_W, m_Bo_W)] (callers leave out
+        the bodies with no force)."""
+        out = []
+        for i, f, m in wrenches:
+            F = self._forces[i]
+            F.F_Bq_W = SpatialForce(np.asarray(m, float), np.asarray(f, float))
+            out.append(F)
+        return out

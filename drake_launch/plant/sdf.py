@@ -86,6 +86,14 @@ def render_sdf(s: Scenario, layout: Layout) -> str:
     k = np.asarray(sh.radii_of_gyration, float)
     ship_I = mass_ship * k**2
     ship_com = [-sh.stern_length / 2, 0.0, -(h + sh.draught) / 2]
+    module = ""
+    if m.present:
+        module = f"""    <link name="module">
+      <pose>0 0 0 0 0 0</pose>
+{_inertial(m.mass, m.center_of_mass, m.inertia)}
+{_visual("module", MESHES["module"], "1.0 0.35 0.0 1")}
+    </link>
+"""
     if r.lock_angle_deg is None:
         hinge = f"""    <joint name="ramp_hinge" type="revolute">
       <parent>ship</parent>
@@ -123,12 +131,7 @@ def render_sdf(s: Scenario, layout: Layout) -> str:
 {_inertial(p.mass, [0, 0, 0], p.inertia)}
 {_visual("pontoon", MESHES["pontoon"], "0.9 0.8 0.1 1")}
     </link>
-    <link name="module">
-      <pose>0 0 0 0 0 0</pose>
-{_inertial(m.mass, m.center_of_mass, m.inertia)}
-{_visual("module", MESHES["module"], "1.0 0.35 0.0 1")}
-    </link>
-{hinge}
+{module}{hinge}
     <joint name="pontoon_weld" type="fixed">
       <parent>ramp</parent>
       <child>pontoon</child>

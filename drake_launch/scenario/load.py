@@ -70,8 +70,19 @@ def _check_scalar(kind, value, key, source, meta):
                             f"value {value!r} is outside the allowed range {_describe_range(meta)}")
 
 
+def _as_number(value):
+    """YAML 1.1 reads exponent floats without a dot ('1e-3') as strings: accept them."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
 def check_raw(data, cls=Scenario, prefix="", source=""):
-    """Check a raw YAML mapping against the dataclass schema ``cls``; raise ScenarioError."""
+    """Check a raw YAML mapping against the dataclass schema ``cls`` (numbers written as
+    '1e-3' are converted in place); raise ScenarioError."""
     if not isinstance(data, dict):
         raise ScenarioError(source, prefix or "<top level>",
                             f"expected a mapping of keys, got {type(data).__name__}")
@@ -96,8 +107,11 @@ def check_raw(data, cls=Scenario, prefix="", source=""):
                 raise ScenarioError(source, path,
                                     f"expected a list of {n} numbers, got {value!r}")
             for i, v in enumerate(value):
-                _check_scalar("float", v, f"{path}[{i}]", source, meta)
+                value[i] = _as_number(v)
+                _check_scalar("float", value[i], f"{path}[{i}]", source, meta)
         else:
+            if kind in ("float", "int"):
+                value = data[key] = _as_number(value)
             _check_scalar(kind, value, path, source, meta)
 
 

@@ -52,6 +52,7 @@ class Environment:
 
 @dataclasses.dataclass
 class ModuleConfig:
+    present: bool = P(True, doc="false: the ramp and pontoon alone (no module body)")
     length: float = P(12.30, 1.0, 50.0,
                       "NOTES.md: the table's 6.30 m contradicts Iyy and the draught; 12.30 m",
                       "m")
@@ -92,7 +93,7 @@ class PontoonConfig:
                           "distance of the pontoon's aft face from the ramp's free end; 0 = "
                           "flush, under the last segment as in the paper's Fig. 2", "m")
     hull_mesh: str = P("", doc="STL/OBJ hull in frame P (centred); empty = box")
-    panel_size: float = P(0.5, 0.05, 10.0, "largest panel side of the generated box", "m")
+    panel_size: float = P(1.0, 0.05, 10.0, "largest panel side of the generated box", "m")
     friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F as for the module")
     pressure_drag_coefficient: float = P(0.6, 0.0, 5.0, "C_P as for the module")
 
@@ -114,7 +115,8 @@ class RampConfig:
     steel_density: float = P(7850.0, 1000.0, 20000.0,
                              "the flooded structure displaces its steel volume M_R/rho_s",
                              "kg/m^3")
-    panel_size: float = P(1.0, 0.05, 10.0, "largest panel side of the structure box", "m")
+    panel_size: float = P(2.0, 0.05, 10.0, "largest panel side of the structure box: a "
+                          "thin flooded slab, coarse panels suffice", "m")
     friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F of the structure")
     pressure_drag_coefficient: float = P(1.0, 0.0, 5.0,
                                          "C_P of the structure: an open girder grid is "
@@ -243,7 +245,7 @@ class SimulationConfig:
                         lo_open=True)
     max_step: float = P(0.02, 1e-7, 10.0, "largest step", "s", lo_open=True)
     use_error_control: bool = P(True, doc="error control (false: fixed max_step)")
-    sample_rate: float = P(200.0, 1.0, 1e5, "output sampling rate", "Hz", lo_open=True)
+    sample_rate: float = P(100.0, 1.0, 1e5, "output sampling rate", "Hz", lo_open=True)
     max_speed: float = P(100.0, 1.0, 1e6, "a body faster than this is taken as diverged",
                          "m/s", lo_open=True)
 

@@ -62,17 +62,17 @@ def build_result(ld, recorder, stats) -> LaunchResult:
     A = np.array(recorder.acc)  # (n, nbodies, 6) [alpha; a] at body origins, W
     n = t.size
     ctx = plant.CreateDefaultContext()
-    names = ("ship", "ramp", "pontoon", "module")
+    names = tuple(ld.bodies)
     poses = {k: np.zeros((n, 4, 4)) for k in names}
-    module = ld.bodies["module"]
-    mi = int(module.index())
+    module = ld.bodies.get("module")
+    mi = int(module.index()) if module is not None else None
     com_M = np.asarray(s.module.center_of_mass, float)
     p_com = np.zeros((n, 3))
     v_com = np.zeros((n, 3))
     w = np.zeros((n, 3))
     rpy = np.zeros((n, 3))
     a_com = np.zeros((n, 3))
-    alpha = A[:, mi, :3]
+    alpha = A[:, mi, :3] if module is not None else np.zeros((n, 3))
     spec_M = np.zeros((n, 3))
     ramp_angle = np.zeros(n)
     ramp_rate = np.zeros(n)
@@ -80,6 +80,11 @@ def build_result(ld, recorder, stats) -> LaunchResult:
         plant.SetPositionsAndVelocities(ctx, X[i])
         for k in names:
             poses[k][i] = plant.EvalBodyPoseInWorld(ctx, ld.bodies[k]).GetAsMatrix4()
+        ramp_angle[i] = ld.ramp_angle(ctx)
+        if ld.hinge is not None:
+            ramp_rate[i] = ld.hinge.get_angular_rate(ctx)
+        if module is None:
+            continue
         Xm = poses["module"][i]
         R = Xm[:3, :3]
         r = R @ com_M
@@ -90,9 +95,6 @@ def build_result(ld, recorder, stats) -> LaunchResult:
         a_com[i] = A[i, mi, 3:] + np.cross(alpha[i], r) + np.cross(w[i], np.cross(w[i], r))
         spec_M[i] = R.T @ (a_com[i] + np.array([0.0, 0.0, g])) / g
         rpy[i] = RollPitchYaw(R).vector()
-        ramp_angle[i] = ld.ramp_angle(ctx)
-        if ld.hinge is not None:
-            ramp_rate[i] = ld.hinge.get_angular_rate(ctx)
 
     cols = {"time": t}
     for j, ax in enumerate("xyz"):
@@ -124,12 +126,12 @@ def build_result(ld, recorder, stats) -> LaunchResult:
     cols["ramp_contact_nodes"] = f["ramp_active_nodes"]
     stop = np.array(recorder.diag.get("stop_torque", np.zeros((n, 1)))).reshape(n, -1)
     cols["ramp_stop_moment"] = stop[:, 0] if stop.size else np.zeros(n)
-    wetted = np.array(recorder.diag.get("wetted_area", np.zeros((n, 3)))).reshape(n, -1)
-    if wetted.size == 0:
-        wetted = np.zeros((n, 3))
-    cols["module_wetted_area"] = wetted[:, 0]
-    cols["pontoon_wetted_area"] = wetted[:, 1]
-    cols["ramp_structure_wetted_area"] = wetted[:, 2]
+    hull_names = [b.name for b in ld.systems["wetted_surface"].bodies] \
+        if "wetted_surface" in ld.systems else []
+    wetted = np.array(recorder.diag.get("wetted_area", np.zeros((n, 0)))).reshape(n, -1)
+    for name in ("module", "pontoon", "ramp_structure"):
+        cols[f"{name}_wetted_area"] = (wetted[:, hull_names.index(name)]
+                                       if name in hull_names else np.zeros(n))
 
     on_ramp = f["ramp_normal_force"] > 0.0
     idx = np.flatnonzero(on_ramp)
@@ -155,7 +157,7 @@ def build_result(ld, recorder, stats) -> LaunchResult:
     sf_pk, sf_t = _peak(t, sf_mag)
     cf_pk, cf_t = _peak(t, cols["contact_force"])
     ra_i = int(np.argmax(ramp_angle))
-    entry = _first_time(t, wetted[:, 0] > 0.0)
+    entry = _first_time(t, cols["module_wetted_area"] > 0.0) if module is not None else None
     entry_v = None
     if entry is not None:
         k = int(np.flatnonzero(t == entry)[0])

@@ -38,6 +38,8 @@ def _diverged(ld: LaunchDiagram, x: np.ndarray, t: float):
     nq = plant.num_positions()
     s = ld.scenario
     for name in ("module", "ramp"):
+        if name not in ld.bodies:
+            continue
         body = ld.bodies[name]
         if name == "ramp" and ld.hinge is not None:
             q = x[ld.hinge.position_start()]

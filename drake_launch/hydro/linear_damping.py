@@ -1,0 +1,66 @@
+"""`LinearDamping`: a linear damper on one body's motion, per degree of freedom.
+
+    f = −diag(c_surge, c_sway, c_heave) v_Bcm,   m_Bcm = −diag(c_roll, c_pitch, c_yaw) ω
+
+in world-frame axes, about the body's centre of mass Bcm (applied there, so that a pure
+rotation about Bcm gets no force). It stands for what the panel model leaves out (wave
+radiation damping of a floating ship, issue 4) and, in tests, brings a floating body to
+rest without shifting where it rests: the damper vanishes at zero velocity.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from drake_launch.plant.ports import ForceList, declare_pose_inputs, declare_spatial_force_output
+
+
+class LinearDamping(LeafSystem):
+    """Linear damping of one body about its centre of mass.
+
+    Input ports:
+        body_poses: the plant's X_WB.
+        body_spatial_velocities: the plant's V_WB.
+
+    Output ports:
+        spatial_force: the damping force and moment on the body (at Bo, in W).
+    """
+
+    def __init__(self, body_index: int, p_BoBcm_B, translational, rotational):
+        """Args:
+            body_index: the body.
+            p_BoBcm_B: its centre of mass in its frame [m].
+            translational: (c_x, c_y, c_z) [N s/m] along x_W, y_W, z_W.
+            rotational: (c_rx, c_ry, c_rz) [N m s/rad] about x_W, y_W, z_W.
+        """
+        super().__init__()
+        self.body_index = int(body_index)
+        self.p_com = np.asarray(p_BoBcm_B, float)
+        self.c_t = np.asarray(translational, float)
+        self.c_r = np.asarray(rotational, float)
+        self._out = ForceList([self.body_index])
+        self._poses, self._vels = declare_pose_inputs(self)
+        declare_spatial_force_output(
+            self, self._calc, [self.input_port_ticket(self._poses.get_index()),
+                               self.input_port_ticket(self._vels.get_index())])
+
+    def _calc(self, context, output):
+        X = self._poses.Eval(context)[self.body_index]
+        V = self._vels.Eval(context)[self.body_index]
+        r = X.rotation().matrix() @ self.p_com
+        w = V.rotational()
+        v_cm = V.translational() + np.cross(w, r)
+        f = -self.c_t * v_cm
+        m = -self.c_r * w + np.cross(r, f)
+        output.set_value(self._out.make([(self.body_index, f, m)]))
+
+    @staticmethod
+    def AddToBuilder(builder, plant, body, translational, rotational, name=None):
+        sys = builder.AddSystem(LinearDamping(
+            int(body.index()), body.default_com(), translational, rotational))
+        sys.set_name(name or f"linear_damping_{body.name()}")
+        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        sys.GetInputPort("body_spatial_velocities"))
+        return sys

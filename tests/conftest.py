@@ -1,0 +1,54 @@
+"""Shared fixtures: scenarios built from the defaults with overrides, small and fast."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from drake_launch.scenario.load import scenario_from_data
+
+REPO = __import__("pathlib").Path(__file__).resolve().parents[1]
+SCENARIO1 = REPO / "scenarios" / "scenario1_still_water.yaml"
+
+
+def make_scenario(*overrides: str, **sections):
+    """A scenario from the defaults with ``key.path=value`` overrides."""
+    return scenario_from_data(sections or {}, source="<test>", overrides=list(overrides))
+
+
+def sliced_volume(mesh: trimesh.Trimesh):
+    """Independent reference: volume [m³] and centroid [m] of the part of ``mesh`` below
+    z = 0, from trimesh's plane slice with a capped section (divergence theorem)."""
+    below = mesh.slice_plane([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], cap=True)
+    if below is None or len(below.faces) == 0:
+        return 0.0, np.zeros(3)
+    return float(below.volume), np.array(below.center_mass)
+
+
+def box_mesh(lo, hi) -> trimesh.Trimesh:
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    m = trimesh.creation.box(extents=hi - lo)
+    m.apply_translation((lo + hi) / 2)
+    return m
+
+
+def transform(mesh: trimesh.Trimesh, R: np.ndarray, p: np.ndarray) -> trimesh.Trimesh:
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = p
+    m = mesh.copy()
+    m.apply_transform(T)
+    return m
+
+
+def Ry(theta: float) -> np.ndarray:
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261212)
