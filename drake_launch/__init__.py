@@ -11,10 +11,10 @@ Frames and signs are defined once, in ``CONVENTIONS.md``.
 """
 
 from drake_launch.errors import DrakeLaunchError, MeshError, ScenarioError, SimulationDiverged
-from drake_launch.scenario import Scenario, load_scenario
-from drake_launch.plant.launch_diagram import LaunchDiagram, make_launch_diagram
-from drake_launch.sim.run import LaunchResult, run_launch
 from drake_launch.output.write import write_outputs
+from drake_launch.plant.launch_diagram import LaunchDiagram, make_launch_diagram
+from drake_launch.scenario import Scenario, load_scenario
+from drake_launch.sim.run import LaunchResult, run_launch
 
 __all__ = [
     "DrakeLaunchError",

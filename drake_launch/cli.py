@@ -70,11 +70,12 @@ def _cmd_run(args) -> int:
     written = write_outputs(result, out, figures=False if args.no_figures else None)
     s = result.summary
     ratio = s["simulated_to_wall_time_ratio"]
+    left = s["last_ramp_contact_end_time"]
+    left = f"{left:.2f} s" if left is not None else "not within the run"
     print(f"{scenario.name}: {s['duration']:.2f} s simulated in {s['wall_time_s']:.2f} s "
-          f"(x{ratio:.1f}); last ramp contact ends at "
-          f"{s['last_ramp_contact_end_time'] if s['last_ramp_contact_end_time'] is not None else 'n/a'} s; "
+          f"(x{ratio:.1f}); last ramp contact ends: {left}; "
           f"peak |a| = {s['peak_acceleration']['magnitude']['value_g']:.2f} g")
-    for name, path in written.items():
+    for path in written.values():
         print(f"  wrote {path}")
     return 0
 

@@ -7,9 +7,9 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.contact.nodes import ContactLaw, ContactModel, ContactPair
 from drake_launch.plant.ports import (
+    ForceList,
     declare_pose_inputs,
     declare_spatial_force_output,
-    ForceList,
 )
 
 #: Entries of the `contact_summary` output port, in order.
@@ -51,7 +51,7 @@ class NodeContact(LeafSystem):
         self._poses, self._vels = declare_pose_inputs(self)
         prereq = [self.input_port_ticket(self._poses.get_index()),
                   self.input_port_ticket(self._vels.get_index())]
-        declare_spatial_force_output(self, self._calc_forces, prereq)
+        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
         self.DeclareVectorOutputPort(
             "contact_summary", BasicVector(len(SUMMARY_FIELDS)), self._calc_summary,
             prerequisites_of_calc=set(prereq),
@@ -93,7 +93,7 @@ class NodeContact(LeafSystem):
         s[8] = pen.max() if pen.size else 0.0
         return s
 
-    def _calc_forces(self, context, output):
+    def CalcSpatialForce(self, context, output):
         active, wrench = self.evaluate(self._poses.Eval(context), self._vels.Eval(context))[1::4]
         if not active.any():
             output.set_value([])

@@ -60,7 +60,7 @@ class RampStop(LeafSystem):
                                                     AbstractValue.Make([RigidTransform()]))
         prereq = [self.input_port_ticket(self._state.get_index()),
                   self.input_port_ticket(self._poses.get_index())]
-        declare_spatial_force_output(self, self._calc, prereq)
+        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
         self.DeclareVectorOutputPort("stop_torque", BasicVector(1), self._calc_torque,
                                      prerequisites_of_calc=set(prereq))
 
@@ -69,7 +69,7 @@ class RampStop(LeafSystem):
         return stop_torque(x[self.q_index], x[self.v_index], self.lower, self.upper,
                            self.k, self.c)
 
-    def _calc(self, context, output):
+    def CalcSpatialForce(self, context, output):
         tau = self._torque(context)
         if tau == 0.0:
             output.set_value([])

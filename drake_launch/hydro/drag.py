@@ -105,8 +105,9 @@ class PanelDrag(LeafSystem):
         )
         declare_spatial_force_output(
             self,
-            self._calc,
-            [self.input_port_ticket(p.get_index()) for p in (self._wetted, self._vels, self._waves)],
+            self.CalcSpatialForce,
+            [self.input_port_ticket(p.get_index())
+             for p in (self._wetted, self._vels, self._waves)],
         )
 
     def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
@@ -124,7 +125,7 @@ class PanelDrag(LeafSystem):
         return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
                             w, v, ws.p, self.rho, self.C_F, self.C_P)
 
-    def _calc(self, context, output):
+    def CalcSpatialForce(self, context, output):
         ws = self._wetted.Eval(context)
         if ws.panels.is_dry:
             output.set_value([])

@@ -59,7 +59,7 @@ class Hydrostatics(LeafSystem):
         )
         declare_spatial_force_output(
             self,
-            self._calc,
+            self.CalcSpatialForce,
             [self.input_port_ticket(self._wetted.get_index()),
              self.input_port_ticket(self._waves.get_index())],
         )
@@ -71,7 +71,7 @@ class Hydrostatics(LeafSystem):
                               ws.sub_body, ws.p)
         return w * self.fraction[:, None]
 
-    def _calc(self, context, output):
+    def CalcSpatialForce(self, context, output):
         ws = self._wetted.Eval(context)
         if ws.panels.is_dry:
             output.set_value([])

@@ -42,10 +42,10 @@ class LinearDamping(LeafSystem):
         self._out = ForceList([self.body_index])
         self._poses, self._vels = declare_pose_inputs(self)
         declare_spatial_force_output(
-            self, self._calc, [self.input_port_ticket(self._poses.get_index()),
+            self, self.CalcSpatialForce, [self.input_port_ticket(self._poses.get_index()),
                                self.input_port_ticket(self._vels.get_index())])
 
-    def _calc(self, context, output):
+    def CalcSpatialForce(self, context, output):
         X = self._poses.Eval(context)[self.body_index]
         V = self._vels.Eval(context)[self.body_index]
         r = X.rotation().matrix() @ self.p_com

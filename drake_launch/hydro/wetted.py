@@ -100,7 +100,7 @@ class WettedSurface(LeafSystem):
         self._surface = self.DeclareAbstractOutputPort(
             "wetted_surface",
             lambda: AbstractValue.Make(None),
-            self._calc_wetted,
+            self.CalcWettedSurface,
             prerequisites_of_calc=prereq,
         )
         self.DeclareVectorOutputPort(
@@ -110,7 +110,7 @@ class WettedSurface(LeafSystem):
             prerequisites_of_calc=prereq,
         )
 
-    def _calc_wetted(self, context, value):
+    def CalcWettedSurface(self, context, value):
         poses = self._poses.Eval(context)
         R, p = self._R.copy(), self._p.copy()
         for k, i in enumerate(self.body_indices):

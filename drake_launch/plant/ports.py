@@ -33,25 +33,6 @@ def declare_spatial_force_output(system, calc, prerequisites, name: str = "spati
     )
 
 
-def pose_arrays(X_WB: RigidTransform) -> tuple[np.ndarray, np.ndarray]:
-    """(R_WB (3, 3), p_WBo (3,)) of a pose."""
-    return X_WB.rotation().matrix(), X_WB.translation()
-
-
-def velocity_arrays(V_WB: SpatialVelocity) -> tuple[np.ndarray, np.ndarray]:
-    """(w_WB (3,), v_WBo (3,)) of a spatial velocity, both in W."""
-    return V_WB.rotational(), V_WB.translational()
-
-
-def make_force(body_index: int, f_W: np.ndarray, m_Bo_W: np.ndarray) -> ExternallyAppliedSpatialForce:
-    """A spatial force with force f_W [N] and moment m_Bo_W [N m] about the body origin."""
-    F = ExternallyAppliedSpatialForce()
-    F.body_index = BodyIndex(int(body_index))
-    F.p_BoBq_B = np.zeros(3)
-    F.F_Bq_W = SpatialForce(np.asarray(m_Bo_W, float), np.asarray(f_W, float))
-    return F
-
-
 class ForceList:
     """Reusable ExternallyAppliedSpatialForce objects, one per body, for an output port.
 

@@ -112,7 +112,7 @@ def render_sdf(s: Scenario, layout: Layout) -> str:
     </joint>"""
         ramp_pose = f"0 0 {_f(h)} 0 {_f(math.radians(r.lock_angle_deg))} 0"
     return f"""<?xml version="1.0"?>
-<!-- drake-launch model of scenario '{s.name}'. Rendered by drake_launch/plant/sdf.py;
+<!-- drake-launch model (ship stern, ramp + pontoon, module). Rendered by drake_launch/plant/sdf.py;
      frames as in CONVENTIONS.md. Do not edit: change the scenario instead. -->
 <sdf version="1.9">
   <model name="launch_system">

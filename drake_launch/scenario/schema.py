@@ -10,7 +10,6 @@ default is justified in the `doc` beside it. Frames: CONVENTIONS.md.
 
 import dataclasses
 import math
-from typing import Optional
 
 INF = math.inf
 
@@ -45,7 +44,7 @@ class Environment:
     water_density: float = P(1025.0, 900.0, 1100.0, "sea water (NOTES.md draught check)",
                              "kg/m^3")
     gravity: float = P(9.81, 9.7, 9.9, "acceleration of gravity", "m/s^2")
-    water_depth: Optional[float] = P(None, 1.0, 1e5,
+    water_depth: float | None = P(None, 1.0, 1e5,
                                      "water depth for the wave dispersion; null = deep water",
                                      "m")
 
@@ -127,7 +126,7 @@ class RampConfig:
     stop_damping: float = P(1.0e8, 0.0, 1e12,
                             "c of the stop: damping ratio ~0.35 against ~1e7 kg m^2 about the "
                             "hinge", "N m s/rad")
-    lock_angle_deg: Optional[float] = P(None, -90.0, 90.0,
+    lock_angle_deg: float | None = P(None, -90.0, 90.0,
                                         "weld the ramp at this angle (null = free hinge)",
                                         "deg")
 

@@ -4,11 +4,6 @@ it between two bearing nodes."""
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
-import pytest
-
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from drake_launch.plant.launch_diagram import make_launch_diagram
+from drake_launch.scenario.load import load_scenario
 from drake_launch.sim.run import run_launch
 from tests.conftest import SCENARIO1
-from drake_launch.scenario.load import load_scenario
 
 
 def test_contact_forces_cancel_at_every_sample():

@@ -1,0 +1,70 @@
+"""Hull meshes: generated boxes are closed and exact; bad user meshes are refused with a
+message that names the file and the problem."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from drake_launch.errors import MeshError
+from drake_launch.geometry.hull import load_hull_mesh, make_box_hull
+
+
+def test_generated_box_is_closed_outward_and_near_square():
+    h = make_box_hull("m", [0, -2.825, 0], [12.3, 2.825, 2.5], 1.0)
+    tm = h.to_trimesh()
+    assert tm.is_watertight and tm.is_winding_consistent
+    assert h.volume == pytest.approx(12.3 * 5.65 * 2.5, rel=1e-12)
+    np.testing.assert_allclose(tm.center_mass, [6.15, 0, 1.25], atol=1e-12)
+    edges = np.linalg.norm(np.diff(h.triangles_B[:, [0, 1, 2, 0]], axis=1), axis=2)
+    assert edges.max() <= np.sqrt(2) * 1.0 + 1e-9  # diagonal of a ≤ 1 m square
+
+
+def _write(tmp_path, mesh, name):
+    path = tmp_path / name
+    mesh.export(path)
+    return path
+
+
+def test_user_mesh_round_trip_stl_and_obj(tmp_path):
+    box = trimesh.creation.box(extents=[4.0, 2.0, 1.0])
+    for name in ("hull.stl", "hull.obj"):
+        h = load_hull_mesh(_write(tmp_path, box, name), "module")
+        assert h.volume == pytest.approx(8.0, rel=1e-9)
+
+
+def test_open_mesh_is_refused(tmp_path):
+    box = trimesh.creation.box(extents=[4.0, 2.0, 1.0])
+    box.update_faces(np.arange(len(box.faces)) != 0)
+    path = _write(tmp_path, box, "open.obj")
+    with pytest.raises(MeshError, match=r"open\.obj.*not watertight"):
+        load_hull_mesh(path, "module")
+
+
+def test_inverted_mesh_is_refused(tmp_path):
+    box = trimesh.creation.box(extents=[4.0, 2.0, 1.0])
+    box.invert()
+    path = _write(tmp_path, box, "inside_out.stl")
+    with pytest.raises(MeshError, match=r"inside_out\.stl.*inverted normals"):
+        load_hull_mesh(path, "module")
+
+
+def test_degenerate_faces_are_refused(tmp_path):
+    box = trimesh.creation.box(extents=[4.0, 2.0, 1.0])
+    v = np.vstack([box.vertices, box.vertices[:1]])
+    f = np.vstack([box.faces, [[0, 1, 8]]])  # vertex 8 duplicates vertex 0: zero area
+    path = tmp_path / "degenerate.obj"
+    path.write_text("".join(f"v {a} {b} {c}\n" for a, b, c in v)
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in f))
+    with pytest.raises(MeshError, match=r"degenerate\.obj.*degenerate"):
+        load_hull_mesh(path, "module")
+
+
+def test_missing_and_unknown_files(tmp_path):
+    with pytest.raises(MeshError, match="not found"):
+        load_hull_mesh(tmp_path / "nope.stl", "module")
+    bad = tmp_path / "hull.ply"
+    bad.write_text("x")
+    with pytest.raises(MeshError, match="STL or OBJ"):
+        load_hull_mesh(bad, "module")

@@ -1,0 +1,68 @@
+"""Panel drag (eqs. 4–5): the compiled kernel against the vectorised statement, a
+submerged box against the closed-form sum, and a decelerating body against the analytic
+solution of m dv/dt = −k v²."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_launch.geometry.hull import make_box_hull
+from drake_launch.hydro.drag import _drag_kernel, panel_drag
+from drake_launch.hydro.linear_damping import LinearDamping  # noqa: F401 (import check)
+from drake_launch.hydro.panels import clip_triangles
+from drake_launch.sim.run import run_launch
+from tests.conftest import make_scenario
+
+RHO = 1025.0
+
+
+def test_kernel_matches_the_vectorised_law(rng):
+    m = 50
+    c = rng.normal(size=(m, 3))
+    n = rng.normal(size=(m, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    A = rng.uniform(0.1, 2.0, m)
+    u = rng.normal(size=(m, 3)) * 0.3
+    w = rng.normal(size=(1, 3))
+    v = rng.normal(size=(1, 3))
+    o = rng.normal(size=(1, 3))
+    v_rel = v[0] + np.cross(w[0], c - o[0]) - u
+    f = panel_drag(v_rel, n, A, RHO, 0.004, 0.7)
+    W = _drag_kernel(c, n, A, u, np.zeros(m, np.int64), w, v, o, RHO,
+                     np.array([0.004]), np.array([0.7]))
+    np.testing.assert_allclose(W[0, 3:], f.sum(axis=0), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(W[0, :3], np.cross(c - o[0], f).sum(axis=0), rtol=1e-12,
+                               atol=1e-9)
+
+
+def test_submerged_box_in_uniform_flow():
+    """Box L x B x H moving at U along x, fully wet: pressure drag on both end faces
+    (eq. 4 applies to lee faces too), friction on the four faces parallel to the flow."""
+    L, B, H, U, CF, CP = 6.0, 2.0, 1.0, 1.5, 0.003, 0.6
+    hull = make_box_hull("box", [0, 0, -3], [L, B, -3 + H], 0.5)
+    wp = clip_triangles(hull.triangles_B, -hull.triangles_B[..., 2])
+    f = panel_drag(np.tile([U, 0.0, 0.0], (len(wp.wetted_area), 1)), wp.unit_normal,
+                   wp.wetted_area, RHO, CF, CP).sum(axis=0)
+    expected = -0.5 * RHO * U**2 * (CP * 2 * B * H + CF * 2 * (L * B + L * H))
+    assert f[0] == pytest.approx(expected, rel=1e-12)
+    assert abs(f[1]) < 1e-9 and abs(f[2]) < 1e-9
+
+
+def test_box_decelerates_as_quadratic_drag_says():
+    """The module afloat, pushed along x at 2 m/s with drag only in x: surge obeys
+    M dv/dt = −k v², k = ½ ρ (C_P A_ends + C_F A_sides,wet), so v = v0 / (1 + k v0 t / M)
+    (no added mass in this release's model)."""
+    s = make_scenario(
+        "ramp.lock_angle_deg=20", "effects.contact=false", "initial.module.placement=pose",
+        "module.center_of_mass=[6.15, 0.0, 1.09]", "initial.module.velocity=[2.0, 0, 0]",
+        "simulation.duration=8.0", "simulation.sample_rate=20")
+    m, env = s.module, s.environment
+    T = m.mass / (env.water_density * m.length * m.breadth)
+    s.initial.module.position = [60.0, 0.0, -T]  # at rest in heave, floating level
+    r = run_launch(s)
+    CP, CF = m.pressure_drag_coefficient, m.friction_drag_coefficient
+    k = 0.5 * env.water_density * (CP * 2 * m.breadth * T
+                                   + CF * (m.length * m.breadth + 2 * m.length * T))
+    v_exact = 2.0 / (1 + k * 2.0 * r.time / m.mass)
+    np.testing.assert_allclose(r["module_vx"], v_exact, rtol=2e-3)

@@ -1,0 +1,88 @@
+"""The command line: help, a short run writing every output, bad input → exit 2 with a
+message and no traceback, a diverging run → exit 3 with time, body and cause."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import SCENARIO1
+
+CLI = [sys.executable, "-m", "drake_launch.cli"]
+
+
+def run(*args, cwd=None):
+    return subprocess.run([*CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd)
+
+
+def test_help_lists_commands_and_options():
+    out = run("--help").stdout
+    for word in ("run", "show", "model"):
+        assert word in out
+    out = run("run", "--help").stdout
+    for opt in ("--set", "--out", "--no-progress", "--no-figures"):
+        assert opt in out
+
+
+def test_run_writes_every_output(tmp_path):
+    p = run("run", SCENARIO1, "--set", "simulation.duration=1.0", "--out", tmp_path / "o",
+            "--no-progress")
+    assert p.returncode == 0, p.stderr
+    names = {f.name for f in (tmp_path / "o").iterdir()}
+    assert {"timeseries.csv", "summary.json", "scenario_resolved.yaml", "fig6_outlines.png",
+            "fig7_accelerations.png", "fig8_velocities.png"} <= names
+    assert not [n for n in names if n.startswith(".")]  # no temporary files left
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    for key in ("last_ramp_contact_end_time", "peak_acceleration", "peak_contact_force",
+                "peak_ramp_angle", "wall_time_s", "simulated_to_wall_time_ratio"):
+        assert key in summary
+    header = (tmp_path / "o" / "timeseries.csv").read_text().splitlines()[0].split(",")
+    for col in ("time", "module_x", "module_pitch_deg", "module_vx", "module_ax",
+                "module_alpha_y", "ramp_angle_deg", "ramp_rate", "contact_force",
+                "module_wetted_area"):
+        assert col in header
+
+
+@pytest.mark.parametrize("args,expect", [
+    (["--set", "ship.hinge_height=99"], "ship.hinge_height"),
+    (["--set", "nonsense.key=1"], "unknown key"),
+    (["--set", "module.hull_mesh=missing.stl"], "missing.stl"),
+])
+def test_bad_input_exits_2_without_traceback(tmp_path, args, expect):
+    p = run("run", SCENARIO1, *args, "--out", tmp_path / "o", "--no-progress")
+    assert p.returncode == 2
+    assert expect in p.stderr
+    assert "Traceback" not in p.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_missing_scenario_file_exits_2(tmp_path):
+    p = run("run", tmp_path / "nope.yaml")
+    assert p.returncode == 2 and "not found" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_diverging_run_exits_3_with_time_body_and_cause(tmp_path):
+    # A module thrown at 5 m/s against a 2 m/s speed limit: stopped at once.
+    p = run("run", SCENARIO1, "--set", "simulation.max_speed=2.0", "--set",
+            "initial.module.velocity=[5.0, 0.0, 0.0]", "--out", tmp_path / "o",
+            "--no-progress")
+    assert p.returncode == 3
+    assert "diverged at t =" in p.stderr and "'module'" in p.stderr and "speed" in p.stderr
+    assert "Traceback" not in p.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_show_prints_all_keys():
+    p = run("show", SCENARIO1)
+    assert p.returncode == 0
+    assert "hinge_height: 7.0" in p.stdout and "stiffness:" in p.stdout
+
+
+def test_model_writes_sdf_and_meshes(tmp_path):
+    p = run("model", SCENARIO1, "--out", tmp_path / "m")
+    assert p.returncode == 0
+    assert (tmp_path / "m" / "launch_system.sdf").is_file()
+    assert (tmp_path / "m" / "meshes" / "module_hull.obj").is_file()
