@@ -9,6 +9,7 @@ dotted key and what is allowed.
 
 import dataclasses
 import math
+import types
 import typing
 from pathlib import Path
 
@@ -22,7 +23,7 @@ def _field_kind(tp):
     """(kind, optional) with kind one of 'bool', 'int', 'float', 'str', 'list', 'section'."""
     optional = False
     origin = typing.get_origin(tp)
-    if origin is typing.Union:
+    if origin in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         optional = True
         tp = args[0]
