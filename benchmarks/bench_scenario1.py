@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.scenario.load import load_scenario
@@ -35,13 +36,24 @@ def per_system_cost(ld, states, repeat=50):
     ctx = ld.create_context()
     pc = ld.plant_context(ctx)
     out = {}
-    calcs = {name: ("spatial_force", "CalcSpatialForce") for name, sys_ in ld.systems.items()
-             if hasattr(sys_, "CalcSpatialForce")}
-    if "wetted_surface" in ld.systems:
-        calcs = {"wetted_surface": ("wetted_surface", "CalcWettedSurface"), **calcs}
+    calcs = {}
+    for name, sys_ in ld.systems.items():
+        if hasattr(sys_, "_calc_cache"):  # the work sits in a cache shared by two ports
+            calcs[name] = (None, "_calc_cache")
+        elif hasattr(sys_, "CalcSpatialForce"):
+            calcs[name] = ("spatial_force", "CalcSpatialForce")
+        elif hasattr(sys_, "CalcGeneralizedForce"):
+            calcs[name] = ("generalized_force", "CalcGeneralizedForce")
+        elif hasattr(sys_, "CalcWettedSurface"):
+            calcs[name] = ("wetted_surface", "CalcWettedSurface")
     for name, (port_name, method) in calcs.items():
         sys_ = ld.systems[name]
-        value = sys_.GetOutputPort(port_name).Allocate()
+        if port_name is None:
+            value = AbstractValue.Make(())
+        else:
+            value = sys_.GetOutputPort(port_name).Allocate()
+            if port_name == "generalized_force":  # a vector port's calc takes the vector
+                value = value.get_mutable_value()
         calc = getattr(sys_, method)
         contexts = []
         for x in states:
@@ -75,7 +87,7 @@ def main():
             best = r
     st = best.stats
     n_samples = len(best.time)
-    evals = st["num_derivative_evaluations"] + n_samples
+    evals = st["num_derivative_evaluations"] + st["num_steps"]
     print(f"scenario: {s.name}  ({args.scenario.name})")
     print(f"integrator: {s.simulation.integrator}, accuracy {s.simulation.accuracy:g}, "
           f"max step {s.simulation.max_step:g} s, sampling {s.simulation.sample_rate:g} Hz")
@@ -84,11 +96,12 @@ def main():
     print(f"simulated / wall        {st['simulated_time'] / st['wall_time']:10.2f}")
     print(f"integrator steps        {st['num_steps']:10d}")
     print(f"derivative evaluations  {st['num_derivative_evaluations']:10d}  "
-          f"(+ {n_samples} at the output samples)")
+          f"(+ {st['num_steps']} to record the step ends)")
     print(f"wall time / evaluation  {st['wall_time'] / evals * 1e6:10.1f} µs (everything)")
+    print(f"output samples          {n_samples:10d}  (interpolated, no evaluations)")
     rec = ld.systems["recorder"]
     states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 40).astype(int)]
-    print("cost of one output calculation per system (inputs fixed, 40 states of the run):")
+    print("cost of one calculation per system (inputs fixed, 40 states of the run):")
     for name, us in per_system_cost(ld, states).items():
         print(f"  {name:26s} {us:8.1f} µs")
 

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.contact.nodes import ContactLaw, ContactModel, ContactPair
 from drake_launch.plant.ports import (
@@ -51,10 +52,14 @@ class NodeContact(LeafSystem):
         self._poses, self._vels = declare_pose_inputs(self)
         prereq = [self.input_port_ticket(self._poses.get_index()),
                   self.input_port_ticket(self._vels.get_index())]
-        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
+        # Both outputs read one cached evaluation of the kernel.
+        self._cache = self.DeclareCacheEntry(
+            "contact", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
+            prerequisites_of_calc=set(prereq))
+        declare_spatial_force_output(self, self.CalcSpatialForce, [self._cache.ticket()])
         self.DeclareVectorOutputPort(
             "contact_summary", BasicVector(len(SUMMARY_FIELDS)), self._calc_summary,
-            prerequisites_of_calc=set(prereq),
+            prerequisites_of_calc={self._cache.ticket()},
         )
         nb = len(self.body_indices)
         self._R = np.zeros((nb, 3, 3))
@@ -93,8 +98,11 @@ class NodeContact(LeafSystem):
         s[8] = pen.max() if pen.size else 0.0
         return s
 
+    def _calc_cache(self, context, value):
+        value.set_value(self.evaluate(self._poses.Eval(context), self._vels.Eval(context)))
+
     def CalcSpatialForce(self, context, output):
-        active, wrench = self.evaluate(self._poses.Eval(context), self._vels.Eval(context))[1::4]
+        active, wrench = self._cache.Eval(context)[1::4]
         if not active.any():
             output.set_value([])
             return
@@ -102,8 +110,7 @@ class NodeContact(LeafSystem):
             [(i, wrench[k, 3:], wrench[k, :3]) for k, i in enumerate(self.body_indices)]))
 
     def _calc_summary(self, context, output):
-        output.SetFromVector(self.summary(
-            self.evaluate(self._poses.Eval(context), self._vels.Eval(context))))
+        output.SetFromVector(self.summary(self._cache.Eval(context)))
 
     @staticmethod
     def AddToBuilder(builder, plant, pairs, law, module_index, ramp_index, ship_index):

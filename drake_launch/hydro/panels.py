@@ -392,3 +392,86 @@ def per_body_sum(values, body, nb):
     for i in range(values.shape[0]):
         out[body[i]] += values[i]
     return out
+
+
+@njit(cache=True)
+def hull_wetted_areas(V_W, depth_v, faces, face_body, nb):
+    """(nb,) wetted area of each hull: the area of `wet_panels`, without building the
+    sub-triangles (the slamming system needs only the areas, at perturbed poses)."""
+    out = np.zeros(nb)
+    for f in range(faces.shape[0]):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        d0, d1, d2 = depth_v[i0], depth_v[i1], depth_v[i2]
+        nwet = (d0 > 0.0) + (d1 > 0.0) + (d2 > 0.0)
+        if nwet == 0:
+            continue
+        ax = V_W[i1, 0] - V_W[i0, 0]
+        ay = V_W[i1, 1] - V_W[i0, 1]
+        az = V_W[i1, 2] - V_W[i0, 2]
+        bx = V_W[i2, 0] - V_W[i0, 0]
+        by = V_W[i2, 1] - V_W[i0, 1]
+        bz = V_W[i2, 2] - V_W[i0, 2]
+        full = 0.5 * np.sqrt((ay * bz - az * by) ** 2 + (az * bx - ax * bz) ** 2
+                             + (ax * by - ay * bx) ** 2)
+        if nwet == 3:
+            out[face_body[f]] += full
+            continue
+        # The cut is affine along each edge: the tip triangle at the odd corner has the
+        # area full · t1 · t2, t the edge fractions from that corner to the cut points.
+        if nwet == 1:
+            if d0 > 0.0:
+                e, ea, eb = d0, d1, d2
+            elif d1 > 0.0:
+                e, ea, eb = d1, d2, d0
+            else:
+                e, ea, eb = d2, d0, d1
+            out[face_body[f]] += full * (e / (e - ea)) * (e / (e - eb))
+        else:
+            if d0 <= 0.0:
+                e, ea, eb = d0, d1, d2
+            elif d1 <= 0.0:
+                e, ea, eb = d1, d2, d0
+            else:
+                e, ea, eb = d2, d0, d1
+            out[face_body[f]] += full * (1.0 - (e / (e - ea)) * (e / (e - eb)))
+    return out
+
+
+@njit(cache=True)
+def advance_poses(R, p, w, v, h):
+    """Poses after a time h of motion at constant spatial velocity (w, v at the origin):
+    R' = exp(h [w]×) R (Rodrigues), p' = p + h v; all bodies (nb, ...)."""
+    Rn = np.empty_like(R)
+    pn = p + h * v
+    for k in range(R.shape[0]):
+        wn = np.sqrt(w[k, 0] ** 2 + w[k, 1] ** 2 + w[k, 2] ** 2)
+        th = wn * h
+        if abs(th) < 1e-14:
+            Rn[k] = R[k]
+            continue
+        kx, ky, kz = w[k, 0] / wn, w[k, 1] / wn, w[k, 2] / wn
+        K = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
+        E = np.eye(3) + np.sin(th) * K + (1.0 - np.cos(th)) * (K @ K)
+        Rn[k] = E @ R[k]
+    return Rn, pn
+
+
+@njit(cache=True)
+def still_water_area_rate(V_B, vertex_body, faces, face_body, R, p, w, v, h):
+    """(nb,) dS_wet/dt of each hull in still water: central difference of the wetted areas
+    at the poses advanced and retarded by h along each body's spatial velocity."""
+    nb = R.shape[0]
+    out = np.zeros(nb)
+    for sign in (1.0, -1.0):
+        Rh, ph = advance_poses(R, p, w, v, sign * h)
+        nv = V_B.shape[0]
+        V_W = np.empty((nv, 3))
+        depth = np.empty(nv)
+        for i in range(nv):
+            b = vertex_body[i]
+            for j in range(3):
+                V_W[i, j] = (Rh[b, j, 0] * V_B[i, 0] + Rh[b, j, 1] * V_B[i, 1]
+                             + Rh[b, j, 2] * V_B[i, 2] + ph[b, j])
+            depth[i] = -V_W[i, 2]
+        out += sign * hull_wetted_areas(V_W, depth, faces, face_body, nb)
+    return out / (2.0 * h)

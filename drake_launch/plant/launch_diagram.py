@@ -33,9 +33,12 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_launch.contact.node_contact import NodeContact
 from drake_launch.contact.nodes import ContactLaw, ContactPair, NodeSet, Patch
 from drake_launch.contact.ramp_stop import RampStop
+from drake_launch.hydro.added_mass import AddedMass
 from drake_launch.hydro.bodies import HydroBody
 from drake_launch.hydro.drag import PanelDrag
 from drake_launch.hydro.hydrostatics import Hydrostatics
+from drake_launch.hydro.reference import added_mass_hulls
+from drake_launch.hydro.slamming import Slamming
 from drake_launch.hydro.wetted import WettedSurface
 from drake_launch.plant import sdf
 from drake_launch.plant.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
@@ -215,6 +218,13 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
             math.radians(s.ramp.min_angle_deg), math.radians(s.ramp.max_angle_deg),
             s.ramp.stop_stiffness, s.ramp.stop_damping)
         forces.append(systems["ramp_stop"])
+    am_hulls = []
+    if (s.effects.added_mass or s.effects.slamming) and "wetted_surface" in systems:
+        am_hulls = added_mass_hulls(s, layout, systems["wetted_surface"].bodies)
+    if s.effects.slamming and am_hulls:
+        systems["slamming"] = Slamming.AddToBuilder(
+            builder, plant, systems["waves"], systems["wetted_surface"], am_hulls)
+        forces.append(systems["slamming"])
     for make in extra_forces:
         extra = make(builder, plant, bodies)
         systems[extra.get_name()] = extra
@@ -226,6 +236,9 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
             builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
         builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
         systems["force_multiplexer"] = mux
+        if s.effects.added_mass and am_hulls:
+            systems["added_mass"] = AddedMass.AddToBuilder(
+                builder, plant, mux.get_output_port(), systems["wetted_surface"], am_hulls)
     diagnostics = {}
     if "node_contact" in systems:
         diagnostics["contact_summary"] = systems["node_contact"].GetOutputPort("contact_summary")
@@ -233,9 +246,12 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         diagnostics["stop_torque"] = systems["ramp_stop"].GetOutputPort("stop_torque")
     if "wetted_surface" in systems:
         diagnostics["wetted_area"] = systems["wetted_surface"].GetOutputPort("wetted_area")
+    if "added_mass" in systems:
+        diagnostics["added_mass"] = systems["added_mass"].GetOutputPort("added_mass")
+    if "slamming" in systems:
+        diagnostics["wetted_area_rate"] = systems["slamming"].GetOutputPort("wetted_area_rate")
     recorder = builder.AddNamedSystem("recorder", LaunchRecorder(
-        plant.num_multibody_states(), s.simulation.sample_rate,
-        {k: p.size() for k, p in diagnostics.items()}))
+        plant.num_multibody_states(), {k: p.size() for k, p in diagnostics.items()}))
     builder.Connect(plant.get_state_output_port(), recorder.GetInputPort("state"))
     builder.Connect(plant.get_body_spatial_accelerations_output_port(),
                     recorder.GetInputPort("body_spatial_accelerations"))
@@ -244,6 +260,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
     systems["recorder"] = recorder
     diagram = builder.Build()
     diagram.set_name("drake_launch")
+    recorder.bind(diagram, plant)
     return LaunchDiagram(
         scenario=s, layout=layout, diagram=diagram, plant=plant, scene_graph=scene_graph,
         bodies=bodies, hinge=hinge, systems=systems, model_path=model_dir / sdf.MODEL_FILE,

@@ -105,8 +105,8 @@ def check_raw(data, cls=Scenario, prefix="", source=""):
         elif kind == "list":
             n = meta.get("length")
             if not isinstance(value, list) or (n is not None and len(value) != n):
-                raise ScenarioError(source, path,
-                                    f"expected a list of {n} numbers, got {value!r}")
+                what = f"a list of {n} numbers" if n is not None else "a list of numbers"
+                raise ScenarioError(source, path, f"expected {what}, got {value!r}")
             for i, v in enumerate(value):
                 value[i] = _as_number(v)
                 _check_scalar("float", value[i], f"{path}[{i}]", source, meta)
@@ -142,7 +142,16 @@ def check_consistency(s: Scenario, source: str = ""):
         raise ScenarioError(source, "pontoon.end_offset",
                             "pontoon.end_offset + pontoon.length must not exceed ramp.length "
                             f"({s.ramp.length:g} m)")
-    for name in ("added_mass", "slamming", "wind"):
+    for sec in ("module", "pontoon", "ramp"):
+        n = len(getattr(s, sec).added_mass)
+        if n not in (0, 6, 36):
+            raise ScenarioError(source, f"{sec}.added_mass",
+                                f"expected 0, 6 or 36 values, got {n}")
+    if s.effects.slamming and not s.effects.added_mass:
+        raise ScenarioError(source, "effects.slamming",
+                            "slamming is the growth of the added mass: it needs "
+                            "effects.added_mass = true")
+    for name in ("wind",):
         if getattr(s.effects, name):
             raise ScenarioError(source, f"effects.{name}",
                                 "this effect is not built yet in this release; set it to false")

@@ -72,6 +72,12 @@ class ModuleConfig:
     panel_size: float = P(1.0, 0.05, 10.0,
                           "largest panel side of the generated box hull; the pressure "
                           "integral is exact at any size, 1 m resolves drag and wetting", "m")
+    added_mass: list[float] = P(
+        [], -1e12, 1e12,
+        "override of the strip-theory added mass at the reference state: 6 values "
+        "(A11 ... A66: surge, sway, heave, roll, pitch, yaw) or 36 (row-major 6x6 in that "
+        "order), body axes, about the centre of mass, SI; [] = strip theory",
+        "kg, kg m, kg m^2")
     friction_drag_coefficient: float = P(
         0.003, 0.0, 1.0, "C_F: ITTC-57 line at Re ~ 1e7 (12 m hull at ~1 m/s) gives 0.003")
     pressure_drag_coefficient: float = P(
@@ -93,6 +99,12 @@ class PontoonConfig:
                           "flush, under the last segment as in the paper's Fig. 2", "m")
     hull_mesh: str = P("", doc="STL/OBJ hull in frame P (centred); empty = box")
     panel_size: float = P(1.0, 0.05, 10.0, "largest panel side of the generated box", "m")
+    added_mass: list[float] = P(
+        [], -1e12, 1e12,
+        "override of the strip-theory added mass at the reference state: 6 values "
+        "(A11 ... A66: surge, sway, heave, roll, pitch, yaw) or 36 (row-major 6x6 in that "
+        "order), pontoon axes, about the centre of mass, SI; [] = strip theory",
+        "kg, kg m, kg m^2")
     friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F as for the module")
     pressure_drag_coefficient: float = P(0.6, 0.0, 5.0, "C_P as for the module")
 
@@ -116,6 +128,13 @@ class RampConfig:
                              "kg/m^3")
     panel_size: float = P(2.0, 0.05, 10.0, "largest panel side of the structure box: a "
                           "thin flooded slab, coarse panels suffice", "m")
+    added_mass: list[float] = P(
+        [], -1e12, 1e12,
+        "override of the strip-theory added mass of the structure (its outline box: the "
+        "water under the deck moves with it) at the reference state: 6 values "
+        "(A11 ... A66: surge, sway, heave, roll, pitch, yaw) or 36 (row-major 6x6 in that "
+        "order), ramp axes, about the ramp's centre of mass, SI; [] = strip theory",
+        "kg, kg m, kg m^2")
     friction_drag_coefficient: float = P(0.003, 0.0, 1.0, "C_F of the structure")
     pressure_drag_coefficient: float = P(1.0, 0.0, 5.0,
                                          "C_P of the structure: an open girder grid is "
@@ -185,8 +204,8 @@ class Effects:
     hydrostatics: bool = P(True, doc="panel hydrostatics (eq. 3)")
     drag: bool = P(True, doc="panel drag (eqs. 4-5)")
     contact: bool = P(True, doc="node contact module/ramp/deck (eqs. 6-9)")
-    added_mass: bool = P(False, doc="added mass (eqs. 10-13, 18): issue 3, not yet built")
-    slamming: bool = P(False, doc="slamming (eqs. 14-19): issue 3, not yet built")
+    added_mass: bool = P(True, doc="added mass as inertia (eqs. 10-13, 18), strip theory")
+    slamming: bool = P(True, doc="slamming from the growth of added mass (eqs. 14-17, 19)")
     waves: bool = P(False, doc="waves (eqs. 20-30); false = still water")
     wind: bool = P(False, doc="wind on the module: issue 4, not yet built")
 
@@ -242,7 +261,8 @@ class SimulationConfig:
                         doc="Drake integration scheme (SimulatorConfig)")
     accuracy: float = P(1e-3, 1e-12, 1.0, "integrator accuracy (error-controlled schemes)",
                         lo_open=True)
-    max_step: float = P(0.02, 1e-7, 10.0, "largest step", "s", lo_open=True)
+    max_step: float = P(0.05, 1e-7, 10.0, "largest step (error control picks smaller ones "
+                        "where the motion needs them)", "s", lo_open=True)
     use_error_control: bool = P(True, doc="error control (false: fixed max_step)")
     sample_rate: float = P(100.0, 1.0, 1e5, "output sampling rate", "Hz", lo_open=True)
     max_speed: float = P(100.0, 1.0, 1e6, "a body faster than this is taken as diverged",

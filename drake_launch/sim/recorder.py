@@ -1,49 +1,77 @@
-"""`LaunchRecorder`: samples the plant and the force diagnostics at a fixed rate."""
+"""`LaunchRecorder`: records the plant and the force diagnostics at every integrator step.
+
+It has no events of its own: the Simulator's monitor calls `record(context)` after each
+successful step (and at initialization). The step does not have to end on an output
+sample, so the output rate never shortens the integrator's steps, and what `record`
+evaluates at the end of a step (the forward dynamics above all) is what the next step's
+first stage needs anyway, what the recorder evaluates is then what a
+Hermite interpolation needs: the state and its time derivative at every step end. The
+uniform output samples are made from those afterwards (`results.py`). (Drake's own dense
+output was measured to cost more: it changes the step sequence and adds evaluations.)
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialAcceleration
-from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 
 class LaunchRecorder(LeafSystem):
-    """Records, every 1/rate seconds (t = 0 included), the plant state, the body spatial
-    accelerations and the diagnostic vectors of the force systems.
+    """Step records of the plant state, body spatial accelerations and diagnostics.
 
     Input ports:
         state: the plant's [q; v].
-        body_spatial_accelerations: the plant's A_WB (this evaluates the forces once more
-            at each sample).
+        body_spatial_accelerations: the plant's A_WB.
         one vector port per diagnostic named in ``diagnostics`` (name → size).
     """
 
-    def __init__(self, state_size: int, rate: float, diagnostics: dict[str, int]):
+    def __init__(self, state_size: int, diagnostics: dict[str, int]):
         super().__init__()
+        self._diagram = None
+        self._plant_slice = slice(0, state_size)
         self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
         self._acc = self.DeclareAbstractInputPort(
             "body_spatial_accelerations", AbstractValue.Make([SpatialAcceleration()])
         )
         self._diag = {n: self.DeclareVectorInputPort(n, BasicVector(k))
                       for n, k in diagnostics.items()}
-        self.DeclarePeriodicPublishEvent(1.0 / rate, 0.0, self._record)
-        self.DeclareInitializationPublishEvent(self._record)
         self.clear()
 
     def clear(self):
-        self.t, self.x, self.acc = [], [], []
+        self.t, self.x, self.xdot, self.acc = [], [], [], []
         self.diag = {n: [] for n in self._diag}
 
-    def _record(self, context):
+    def bind(self, diagram, plant):
+        """Tell the recorder the Diagram it lives in (for the time derivatives) and where
+        the plant's state sits in the Diagram's continuous state."""
+        self._diagram = diagram
+        ctx = diagram.CreateDefaultContext()
+        pc = plant.GetMyContextFromRoot(ctx)
+        marker = np.arange(1.0, plant.num_multibody_states() + 1.0)
+        plant.SetPositionsAndVelocities(pc, marker)
+        x = ctx.get_continuous_state_vector().CopyToVector()
+        start = int(np.flatnonzero(x == 1.0)[0])
+        self._plant_slice = slice(start, start + plant.num_multibody_states())
+
+    def record(self, root_context):
+        """Append the values at the context's time (a repeated time replaces the last)."""
+        context = self.GetMyContextFromRoot(root_context)
         t = context.get_time()
         if self.t and t <= self.t[-1]:
-            return EventStatus.DidNothing()
+            self.t.pop()
+            self.x.pop()
+            self.xdot.pop()
+            self.acc.pop()
+            for v in self.diag.values():
+                v.pop()
         self.t.append(t)
         self.x.append(np.array(self._state.Eval(context)))
         acc = self._acc.Eval(context)
-        self.acc.append(np.array([np.concatenate([a.rotational(), a.translational()])
-                                  for a in acc]))
+        self.acc.append(np.array([a.get_coeffs() for a in acc]))
+        # The forward dynamics just evaluated make this a cache read.
+        self.xdot.append(self._diagram.EvalTimeDerivatives(root_context).CopyToVector()
+                         [self._plant_slice])
         for n, port in self._diag.items():
             self.diag[n].append(np.array(port.Eval(context)))
-        return EventStatus.Succeeded()

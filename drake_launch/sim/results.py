@@ -1,8 +1,10 @@
 """`LaunchResult`: the sampled launch and the quantities derived from it.
 
-Everything here is computed after the run from the recorded samples (state, body spatial
-accelerations, diagnostics), with one plant context for the kinematics. Columns and the
-summary are documented in the README ("Outputs").
+Everything here is computed after the run, with one plant context for the kinematics,
+from the step records (state and its derivative, body spatial accelerations, diagnostics
+at every integrator step). The timeseries is sampled uniformly at `simulation.sample_rate`
+(states by cubic Hermite interpolation between steps, diagnostics linearly); the summary's peaks and events are read off the step records, which are exact
+solution points. Columns and the summary are documented in the README ("Outputs").
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.math import RollPitchYaw
+from scipy.interpolate import CubicHermiteSpline
 
 from drake_launch.contact.node_contact import SUMMARY_FIELDS
 
@@ -34,6 +37,7 @@ class LaunchResult:
     stats: dict
     layout: object = None
     wave_field: object = None
+    steps: dict = None  # the same columns at every integrator step (exact points)
 
     @property
     def time(self) -> np.ndarray:
@@ -53,13 +57,12 @@ def _peak(t, v):
     return float(v[i]), float(t[i])
 
 
-def build_result(ld, recorder, stats) -> LaunchResult:
+def _columns(ld, t, X, A, diag) -> tuple[dict, dict]:
+    """Columns (timeseries names) and extra arrays from states X, body accelerations A
+    ((n, nb, 6) [α; a] at body origins, W) and diagnostics at times t."""
     s = ld.scenario
     g = s.environment.gravity
     plant = ld.plant
-    t = np.array(recorder.t)
-    X = np.array(recorder.x)
-    A = np.array(recorder.acc)  # (n, nbodies, 6) [alpha; a] at body origins, W
     n = t.size
     ctx = plant.CreateDefaultContext()
     names = tuple(ld.bodies)
@@ -67,13 +70,8 @@ def build_result(ld, recorder, stats) -> LaunchResult:
     module = ld.bodies.get("module")
     mi = int(module.index()) if module is not None else None
     com_M = np.asarray(s.module.center_of_mass, float)
-    p_com = np.zeros((n, 3))
-    v_com = np.zeros((n, 3))
-    w = np.zeros((n, 3))
-    rpy = np.zeros((n, 3))
-    a_com = np.zeros((n, 3))
+    p_com, v_com, w, rpy, a_com, spec_M = (np.zeros((n, 3)) for _ in range(6))
     alpha = A[:, mi, :3] if module is not None else np.zeros((n, 3))
-    spec_M = np.zeros((n, 3))
     ramp_angle = np.zeros(n)
     ramp_rate = np.zeros(n)
     for i in range(n):
@@ -85,16 +83,17 @@ def build_result(ld, recorder, stats) -> LaunchResult:
             ramp_rate[i] = ld.hinge.get_angular_rate(ctx)
         if module is None:
             continue
-        Xm = poses["module"][i]
-        R = Xm[:3, :3]
-        r = R @ com_M
-        p_com[i] = Xm[:3, 3] + r
         V = plant.EvalBodySpatialVelocityInWorld(ctx, module)
         w[i] = V.rotational()
-        v_com[i] = V.translational() + np.cross(w[i], r)
-        a_com[i] = A[i, mi, 3:] + np.cross(alpha[i], r) + np.cross(w[i], np.cross(w[i], r))
-        spec_M[i] = R.T @ (a_com[i] + np.array([0.0, 0.0, g])) / g
-        rpy[i] = RollPitchYaw(R).vector()
+        v_com[i] = V.translational()
+        rpy[i] = RollPitchYaw(poses["module"][i][:3, :3]).vector()
+    if module is not None:
+        R = poses["module"][:, :3, :3]
+        r = R @ com_M
+        p_com = poses["module"][:, :3, 3] + r
+        v_com = v_com + np.cross(w, r)
+        a_com = A[:, mi, 3:] + np.cross(alpha, r) + np.cross(w, np.cross(w, r))
+        spec_M = np.einsum("nji,nj->ni", R, a_com + np.array([0.0, 0.0, g])) / g
 
     cols = {"time": t}
     for j, ax in enumerate("xyz"):
@@ -113,8 +112,8 @@ def build_result(ld, recorder, stats) -> LaunchResult:
         cols[f"module_specific_force_{ax}_M_g"] = spec_M[:, j]
     cols["ramp_angle_deg"] = np.degrees(ramp_angle)
     cols["ramp_rate"] = ramp_rate
-    contact = np.array(recorder.diag.get("contact_summary", np.zeros((n, len(SUMMARY_FIELDS)))))
-    if contact.size == 0:
+    contact = diag.get("contact_summary")
+    if contact is None or contact.size == 0:
         contact = np.zeros((n, len(SUMMARY_FIELDS)))
     f = {name: contact[:, j] for j, name in enumerate(SUMMARY_FIELDS)}
     cols["contact_force_x"] = f["module_fx"]
@@ -124,47 +123,102 @@ def build_result(ld, recorder, stats) -> LaunchResult:
     cols["ramp_contact_normal_force"] = f["ramp_normal_force"]
     cols["ship_contact_normal_force"] = f["ship_normal_force"]
     cols["ramp_contact_nodes"] = f["ramp_active_nodes"]
-    stop = np.array(recorder.diag.get("stop_torque", np.zeros((n, 1)))).reshape(n, -1)
-    cols["ramp_stop_moment"] = stop[:, 0] if stop.size else np.zeros(n)
+    stop = diag.get("stop_torque")
+    cols["ramp_stop_moment"] = stop[:, 0] if stop is not None else np.zeros(n)
     hull_names = [b.name for b in ld.systems["wetted_surface"].bodies] \
         if "wetted_surface" in ld.systems else []
-    wetted = np.array(recorder.diag.get("wetted_area", np.zeros((n, 0)))).reshape(n, -1)
+    wetted = diag.get("wetted_area")
     for name in ("module", "pontoon", "ramp_structure"):
         cols[f"{name}_wetted_area"] = (wetted[:, hull_names.index(name)]
                                        if name in hull_names else np.zeros(n))
+    am = diag.get("added_mass")
+    k = hull_names.index("module") if "module" in hull_names else None
+    for j, (label, idx) in enumerate((("module_added_mass_x_M", 3), ("module_added_mass_y_M", 4),
+                                      ("module_added_mass_z_M", 5),
+                                      ("module_added_inertia_y_M", 1))):
+        cols[label] = am[:, 6 * k + idx] if (am is not None and k is not None) \
+            else np.zeros(n)
+    rate = diag.get("wetted_area_rate")
+    cols["module_wetted_area_rate"] = rate[:, k] if (rate is not None and k is not None) \
+        else np.zeros(n)
+    extra = dict(poses=poses, a_com=a_com, alpha=alpha, spec_M=spec_M, v_com=v_com,
+                 ramp_angle=ramp_angle, ramp_normal=f["ramp_normal_force"])
+    return cols, extra
 
-    on_ramp = f["ramp_normal_force"] > 0.0
+
+def _uniform_samples(ld, recorder, steps_diag, T):
+    """States, body accelerations and diagnostics on the uniform output grid.
+
+    States are the cubic Hermite interpolant (scipy) through the step ends with their
+    recorded time derivatives, generalized accelerations its derivative (exact at the step
+    ends), body accelerations from those by `CalcSpatialAccelerationsFromVdot`, and
+    diagnostics are interpolated linearly between the step records.
+    """
+    s = ld.scenario
+    plant = ld.plant
+    ts = np.array(recorder.t)
+    rate = s.simulation.sample_rate
+    t = np.arange(0.0, T + 0.5 / rate, 1.0 / rate)
+    t = t[t <= ts[-1] + 1e-12]
+    t[-1] = min(t[-1], ts[-1])
+    spline = CubicHermiteSpline(ts, np.array(recorder.x), np.array(recorder.xdot), axis=0)
+    X = spline(t)
+    Xd = spline(t, 1)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    if "module" in ld.bodies:
+        qs = ld.bodies["module"].floating_positions_start()
+        X[:, qs:qs + 4] /= np.linalg.norm(X[:, qs:qs + 4], axis=1, keepdims=True)
+    ctx = plant.CreateDefaultContext()
+    A = np.zeros((t.size, plant.num_bodies(), 6))
+    for i in range(t.size):
+        plant.SetPositionsAndVelocities(ctx, X[i])
+        acc = plant.CalcSpatialAccelerationsFromVdot(ctx, Xd[i, nq:nq + nv])
+        A[i] = np.array([a.get_coeffs() for a in acc])
+    diag = {}
+    for name, V in steps_diag.items():
+        diag[name] = np.column_stack([np.interp(t, ts, V[:, j]) for j in range(V.shape[1])]) \
+            if V.shape[1] else np.zeros((t.size, 0))
+    return t, X, A, diag
+
+
+def build_result(ld, recorder, stats, T) -> LaunchResult:
+    s = ld.scenario
+    g = s.environment.gravity
+    ts = np.array(recorder.t)
+    steps_diag = {k: np.asarray(v).reshape(len(ts), -1) for k, v in recorder.diag.items()}
+    t, X, A, diag = _uniform_samples(ld, recorder, steps_diag, T)
+    cols, ex = _columns(ld, t, X, A, diag)
+    # Peaks and events are read off the step records: exact solution points.
+    scols, sx = _columns(ld, ts, np.array(recorder.x), np.array(recorder.acc), steps_diag)
+    module = ld.bodies.get("module")
+
+    on_ramp = sx["ramp_normal"] > 0.0
     idx = np.flatnonzero(on_ramp)
     if idx.size == 0:
-        last_contact_end = None
-        still_on_ramp = False
-    elif idx[-1] == n - 1:
-        last_contact_end = None
-        still_on_ramp = True
+        last_contact_end, still_on_ramp = None, False
+    elif idx[-1] == ts.size - 1:
+        last_contact_end, still_on_ramp = None, True
     else:
-        last_contact_end = float(t[idx[-1] + 1])
-        still_on_ramp = False
-    a_mag = np.linalg.norm(a_com, axis=1)
-    sf_mag = np.linalg.norm(spec_M, axis=1)
+        last_contact_end, still_on_ramp = float(ts[idx[-1] + 1]), False
+    a_com = sx["a_com"]
 
     def acc_entry(v, tt):
         return {"value_m_s2": v, "value_g": v / g, "time": tt}
 
-    ax_pk, ax_t = _peak(t, a_com[:, 0])
-    az_pk, az_t = _peak(t, a_com[:, 2])
-    am_pk, am_t = _peak(t, a_mag)
-    ey_pk, ey_t = _peak(t, alpha[:, 1])
-    sf_pk, sf_t = _peak(t, sf_mag)
-    cf_pk, cf_t = _peak(t, cols["contact_force"])
-    ra_i = int(np.argmax(ramp_angle))
-    entry = _first_time(t, cols["module_wetted_area"] > 0.0) if module is not None else None
+    ax_pk, ax_t = _peak(ts, a_com[:, 0])
+    az_pk, az_t = _peak(ts, a_com[:, 2])
+    am_pk, am_t = _peak(ts, np.linalg.norm(a_com, axis=1))
+    ey_pk, ey_t = _peak(ts, sx["alpha"][:, 1])
+    sf_pk, sf_t = _peak(ts, np.linalg.norm(sx["spec_M"], axis=1))
+    cf_pk, cf_t = _peak(ts, scols["contact_force"])
+    ra_i = int(np.argmax(sx["ramp_angle"]))
+    entry = _first_time(ts, scols["module_wetted_area"] > 0.0) if module is not None else None
     entry_v = None
     if entry is not None:
-        k = int(np.flatnonzero(t == entry)[0])
-        entry_v = v_com[k].tolist()
+        entry_v = sx["v_com"][int(np.flatnonzero(ts == entry)[0])].tolist()
     summary = {
         "scenario": s.name,
-        "duration": float(t[-1]) if n else 0.0,
+        "duration": float(ts[-1]),
         "last_ramp_contact_end_time": last_contact_end,
         "module_still_on_ramp_at_end": still_on_ramp,
         "water_entry_time": entry,
@@ -177,8 +231,8 @@ def build_result(ld, recorder, stats) -> LaunchResult:
         "peak_angular_acceleration_y": {"value_rad_s2": ey_pk, "time": ey_t},
         "peak_specific_force_g": {"value_g": sf_pk, "time": sf_t},
         "peak_contact_force": {"value_N": cf_pk, "time": cf_t},
-        "peak_ramp_angle": {"value_deg": float(np.degrees(ramp_angle[ra_i])),
-                            "time": float(t[ra_i])},
+        "peak_ramp_angle": {"value_deg": float(np.degrees(sx["ramp_angle"][ra_i])),
+                            "time": float(ts[ra_i])},
         "wall_time_s": stats["wall_time"],
         "simulated_to_wall_time_ratio": stats["simulated_time"] / max(stats["wall_time"], 1e-12),
         "integrator": {
@@ -191,5 +245,6 @@ def build_result(ld, recorder, stats) -> LaunchResult:
             "smallest_step": stats["smallest_step"],
         },
     }
-    return LaunchResult(scenario=s, columns=cols, summary=summary, poses=poses, stats=stats,
-                        layout=ld.layout, wave_field=ld.wave_field)
+    return LaunchResult(scenario=s, columns=cols, summary=summary, poses=ex["poses"],
+                        stats=stats, layout=ld.layout, wave_field=ld.wave_field,
+                        steps=scols)

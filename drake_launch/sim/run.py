@@ -109,6 +109,7 @@ def run_launch(scenario: Scenario | None = None, *, launch: LaunchDiagram | None
         if bad is not None:
             problem["t"], problem["body"], problem["cause"] = t, bad[0], bad[1]
             return EventStatus.Failed(ld.diagram, f"{bad[0]}: {bad[1]}")
+        recorder.record(root_context)
         if bar is not None:
             bar.n = round(min(t, T), 3)
             bar.refresh()
@@ -138,4 +139,4 @@ def run_launch(scenario: Scenario | None = None, *, launch: LaunchDiagram | None
         smallest_step=float(integrator.get_smallest_adapted_step_size_taken())
         if s.simulation.use_error_control else float(s.simulation.max_step),
     )
-    return build_result(ld, recorder, stats)
+    return build_result(ld, recorder, stats, T)

@@ -20,11 +20,14 @@ class Waves(LeafSystem):
     def __init__(self, field: WaveField):
         super().__init__()
         self.field = field
+        # Still water does not change with time: declaring no time dependence keeps the
+        # force systems' caches valid when the Simulator only touches the time.
         self.DeclareAbstractOutputPort(
             "wave_field",
             lambda: AbstractValue.Make(WaveSnapshot(field, 0.0)),
             self._calc,
-            prerequisites_of_calc={self.time_ticket()},
+            prerequisites_of_calc={self.nothing_ticket() if field.is_still
+                                   else self.time_ticket()},
         )
 
     def _calc(self, context, output):

@@ -11,6 +11,7 @@ from drake_launch.geometry.hull import make_box_hull
 from drake_launch.hydro.drag import _drag_kernel, panel_drag
 from drake_launch.hydro.linear_damping import LinearDamping  # noqa: F401 (import check)
 from drake_launch.hydro.panels import clip_triangles
+from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario
 
@@ -49,20 +50,30 @@ def test_submerged_box_in_uniform_flow():
     assert abs(f[1]) < 1e-9 and abs(f[2]) < 1e-9
 
 
-def test_box_decelerates_as_quadratic_drag_says():
+@pytest.mark.parametrize("added_mass", [False, True])
+def test_box_decelerates_as_quadratic_drag_says(added_mass):
     """The module afloat, pushed along x at 2 m/s with drag only in x: surge obeys
-    M dv/dt = −k v², k = ½ ρ (C_P A_ends + C_F A_sides,wet), so v = v0 / (1 + k v0 t / M)
-    (no added mass in this release's model)."""
+    (M + A11) dv/dt = −k v², k = ½ ρ (C_P A_ends + C_F A_sides,wet), so
+    v = v0 / (1 + k v0 t / (M + A11)); A11 = 0 without added mass, else the strip-theory
+    surge added mass the Diagram uses (constant: the wetted area does not change)."""
     s = make_scenario(
         "ramp.lock_angle_deg=20", "effects.contact=false", "initial.module.placement=pose",
         "module.center_of_mass=[6.15, 0.0, 1.09]", "initial.module.velocity=[2.0, 0, 0]",
-        "simulation.duration=8.0", "simulation.sample_rate=20")
+        "simulation.duration=8.0", "simulation.sample_rate=20",
+        f"effects.added_mass={str(added_mass).lower()}",
+        f"effects.slamming={str(added_mass).lower()}")
     m, env = s.module, s.environment
     T = m.mass / (env.water_density * m.length * m.breadth)
     s.initial.module.position = [60.0, 0.0, -T]  # at rest in heave, floating level
-    r = run_launch(s)
+    ld = make_launch_diagram(s)
+    A11 = 0.0
+    if added_mass:
+        (hull,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+        A11 = hull.A0[3, 3]
+        assert A11 > 0.05 * m.mass  # the surge added mass is there and matters
+    r = run_launch(launch=ld)
     CP, CF = m.pressure_drag_coefficient, m.friction_drag_coefficient
     k = 0.5 * env.water_density * (CP * 2 * m.breadth * T
                                    + CF * (m.length * m.breadth + 2 * m.length * T))
-    v_exact = 2.0 / (1 + k * 2.0 * r.time / m.mass)
+    v_exact = 2.0 / (1 + k * 2.0 * r.time / (m.mass + A11))
     np.testing.assert_allclose(r["module_vx"], v_exact, rtol=2e-3)

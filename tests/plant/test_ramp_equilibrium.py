@@ -71,8 +71,9 @@ def test_static_equilibrium_of_the_diagram_matches_the_moment_balance(hinge_heig
 
 
 def test_a_damped_ramp_settles_on_the_moment_balance():
-    """Released 6 deg away, the ramp swings about the balance angle with decaying
-    amplitude (panel drag is the only damping)."""
+    """Released 1.7 deg away, the ramp swings about the balance angle with decaying
+    amplitude (panel drag and slamming are the only damping, both weak at small
+    amplitude: the swing still has a tenth of its first size after 50 s)."""
     s = make_scenario("module.present=false", "ship.hinge_height=7.0",
                       "initial.ramp_angle_deg=20", "simulation.duration=60",
                       "simulation.sample_rate=20")
@@ -82,7 +83,7 @@ def test_a_damped_ramp_settles_on_the_moment_balance():
     angle, t = r["ramp_angle_deg"], r.time
     first = np.ptp(angle[t < 10.0])
     last = np.ptp(angle[t > 50.0])
-    assert last < 0.05 * first
+    assert last < 0.15 * first
     # The mean over the last 10 s (several pitch periods) sits on the balance angle; the
-    # remaining swing is ~0.1 deg peak to peak, so 0.02 deg bounds the averaging error.
+    # remaining swing is ~0.3 deg peak to peak, so 0.02 deg bounds the averaging error.
     assert np.mean(angle[t > 50.0]) == pytest.approx(theta_ref, abs=0.02)

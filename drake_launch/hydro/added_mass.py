@@ -1,0 +1,234 @@
+"""`AddedMass`: the added mass of eqs. (10)–(13), (18) acting as true inertia.
+
+Each hull k has a 6×6 added mass A0_k (strip theory, `strip_theory.py`, or the scenario's
+override) about its body's centre of mass Bcm, in body axes, at its reference state
+(`reference.py`); at any instant it is scaled by the wetted area, A_k = A0_k S_k / S0_k
+(eq. 18).
+
+Why a system of its own and not a force fed back from the acceleration: `SpatialInertia`
+cannot hold an anisotropic 6×6 added mass, and −A·a from a lagged acceleration is unstable
+once A is comparable to the body's mass. Instead, with the plant's mass matrix M(q), bias
+C(q, v) v, gravity τ_g and the generalized force τ_F of every other applied force (the
+spatial forces of all the other systems, through their Jacobians),
+
+    (M + Σ_k J_kᵀ T_k A_k T_kᵀ J_k) v̇ = τ_g + τ_F − C v − Σ_k J_kᵀ T_k β_k
+
+is solved for v̇, and the generalized force τ = M v̇ − (τ_g + τ_F − C v) is applied, so
+that the rigid plant produces exactly that v̇. Here J_k is the spatial-velocity Jacobian
+of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm and
+
+    β = A (Tᵀ J̇ v − [0; ω × v]) + C_A(V) V,   C_A(V) V = [ω × h_r + v × h_t; ω × h_t],
+
+h = A V (Kirchhoff's equations of a body in ideal fluid). C_A holds the gyroscopic terms
+of eq. (13) — [(I_yy + A55) − (I_zz + A66)] ω_y ω_z with the rigid part from the plant —
+and the coupling terms the paper's simplified form leaves out. The rate of change of A is
+not here: its growth is the slamming force (`slamming.py`); its shrinking acts on nothing
+(paper: "only when the boat bumps into water").
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numba import njit
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+
+@dataclasses.dataclass(frozen=True)
+class AddedMassHull:
+    """Added mass of one hull: body, reference point (its body's Bcm in B), A0 (6×6, body
+    axes, [rot; trans] order), S0 [m²], and the index of its area in `wetted_area`."""
+
+    name: str
+    body_index: int
+    p_BoBcm_B: np.ndarray
+    A0: np.ndarray
+    S0: float
+    area_index: int
+
+
+def kirchhoff_bias(A: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """C_A(V) V = [ω × h_r + v × h_t; ω × h_t] with h = A V (body frame, [rot; trans])."""
+    h = A @ V
+    w, v = V[:3], V[3:]
+    return np.concatenate([np.cross(w, h[:3]) + np.cross(v, h[3:]), np.cross(w, h[3:])])
+
+
+@njit(cache=True)
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True)
+def _shift_jacobian(J_Bo, R, p_BoQ_B):
+    """Jacobian of point Q of a body from the one of its origin: v_Q = v_Bo + ω × p_BoQ."""
+    r = R @ p_BoQ_B
+    J = J_Bo.copy()
+    for c in range(J.shape[1]):
+        w = J_Bo[:3, c]
+        J[3, c] += w[1] * r[2] - w[2] * r[1]
+        J[4, c] += w[2] * r[0] - w[0] * r[2]
+        J[5, c] += w[0] * r[1] - w[1] * r[0]
+    return J
+
+
+@njit(cache=True)
+def _solve_kernel(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale):
+    """Compiled core of `AddedMass.solve` over all hulls (module docstring).
+
+    J_Bo (nh, 6, nv), R (nh, 3, 3), p_BoBcm_B (nh, 3): each hull's body at its origin;
+    bias_acc (nh, 6): J̇v at Bcm in W; A (nh, 6, 6): A0 in body axes; scale (nh,): S/S0.
+    """
+    Ma = np.zeros_like(M)
+    rhs = rhs.copy()
+    for k in range(A.shape[0]):
+        if scale[k] <= 0.0:
+            continue
+        Ak = A[k] * scale[k]
+        J = _shift_jacobian(J_Bo[k], R[k], p_BoBcm_B[k])
+        T = np.zeros((6, 6))
+        T[:3, :3] = R[k]
+        T[3:, 3:] = R[k]
+        JB = T.T @ J
+        V = JB @ v
+        w = V[:3]
+        vv = V[3:]
+        Vdot_bias = T.T @ bias_acc[k]
+        Vdot_bias[3:] -= _cross(w, vv)
+        h = Ak @ V
+        beta = Ak @ Vdot_bias
+        beta[:3] += _cross(w, h[:3]) + _cross(vv, h[3:])
+        beta[3:] += _cross(w, h[3:])
+        Ma += JB.T @ Ak @ JB
+        rhs -= JB.T @ beta
+    vdot = np.linalg.solve(M + Ma, rhs)
+    return vdot
+
+
+class AddedMass(LeafSystem):
+    """Added mass of every hull as inertia (module docstring).
+
+    Input ports:
+        state: the plant's [q; v].
+        applied_spatial_force: every other spatial force on the plant (the same list the
+            plant receives).
+        wetted_area: wetted area of each hull [m²] (from `WettedSurface`).
+
+    Output ports:
+        generalized_force: τ for the plant's `applied_generalized_force` input [nv].
+        added_mass: diag(A_k) of each hull in turn (6 per hull; [rot; trans], body axes).
+    """
+
+    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int):
+        super().__init__()
+        self.plant = plant
+        self.hulls = list(hulls)
+        self._ctx = plant.CreateDefaultContext()
+        nx, nv = plant.num_multibody_states(), plant.num_velocities()
+        self.nv = nv
+        self._state = self.DeclareVectorInputPort("state", BasicVector(nx))
+        self._forces = self.DeclareAbstractInputPort(
+            "applied_spatial_force", AbstractValue.Make([ExternallyAppliedSpatialForce()]))
+        self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
+        prereq = {self.input_port_ticket(p.get_index())
+                  for p in (self._state, self._forces, self._areas)}
+        self.DeclareVectorOutputPort("generalized_force", BasicVector(nv),
+                                     self.CalcGeneralizedForce, prerequisites_of_calc=prereq)
+        self.DeclareVectorOutputPort("added_mass", BasicVector(6 * len(self.hulls)),
+                                     self._calc_diag,
+                                     prerequisites_of_calc={
+                                         self.input_port_ticket(self._areas.get_index())})
+        self._world = plant.world_frame()
+        self._frames = {}
+        self._zero = np.zeros(3)
+        self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
+        self._A0 = np.array([h.A0 for h in self.hulls], float).reshape(-1, 6, 6)
+
+    def _body(self, body_index):
+        return self._frame(body_index).body()
+
+    def _frame(self, body_index):
+        if body_index not in self._frames:
+            body = self.plant.get_body(BodyIndex(int(body_index)))
+            self._frames[body_index] = body.body_frame()
+        return self._frames[body_index]
+
+    def scaled(self, areas) -> list[np.ndarray]:
+        """A_k = A0_k S_k / S0_k of every hull."""
+        return [h.A0 * (areas[h.area_index] / h.S0) for h in self.hulls]
+
+    def solve(self, x, forces, areas):
+        """(v̇, τ): accelerations with added mass and the generalized force that yields them."""
+        plant, ctx = self.plant, self._ctx
+        plant.SetPositionsAndVelocities(ctx, x)
+        v = np.asarray(x[plant.num_positions():], float)
+        M = plant.CalcMassMatrix(ctx)
+        tau_rigid = plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
+        kV = JacobianWrtVariable.kV
+        J_Bo = {}
+
+        def jac(i):
+            if i not in J_Bo:
+                J_Bo[i] = plant.CalcJacobianSpatialVelocity(
+                    ctx, kV, self._frame(i), self._zero, self._world, self._world)
+            return J_Bo[i]
+
+        if forces:
+            # Sum the wrenches per body first (moved to the body origin), then one Jᵀ each.
+            bodies = [int(F.body_index) for F in forces]
+            W = np.array([F.F_Bq_W.get_coeffs() for F in forces])
+            P = np.array([F.p_BoBq_B for F in forces])
+            if P.any():
+                for n, F in enumerate(forces):
+                    if P[n].any():
+                        R = plant.EvalBodyPoseInWorld(ctx, self._body(bodies[n])) \
+                            .rotation().matrix()
+                        W[n, :3] += np.cross(R @ P[n], W[n, 3:])
+            per_body = {}
+            for n, i in enumerate(bodies):
+                per_body[i] = per_body[i] + W[n] if i in per_body else W[n]
+            for i, w in per_body.items():
+                tau_rigid = tau_rigid + jac(i).T @ w
+        nh = len(self.hulls)
+        scale = np.array([areas[h.area_index] / h.S0 for h in self.hulls])
+        Jh = np.zeros((nh, 6, self.nv))
+        Rh = np.zeros((nh, 3, 3))
+        bias = np.zeros((nh, 6))
+        for k, h in enumerate(self.hulls):
+            if scale[k] <= 0.0:
+                continue
+            Jh[k] = jac(h.body_index)
+            Rh[k] = plant.EvalBodyPoseInWorld(ctx, self._body(h.body_index)).rotation().matrix()
+            bias[k] = plant.CalcBiasSpatialAcceleration(
+                ctx, kV, self._frame(h.body_index), h.p_BoBcm_B, self._world,
+                self._world).get_coeffs()
+        vdot = _solve_kernel(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0, scale)
+        return vdot, M @ vdot - tau_rigid
+
+    def CalcGeneralizedForce(self, context, output):
+        x = self._state.Eval(context)
+        _, tau = self.solve(x, self._forces.Eval(context), self._areas.Eval(context))
+        output.SetFromVector(tau)
+
+    def _calc_diag(self, context, output):
+        A = self.scaled(self._areas.Eval(context))
+        output.SetFromVector(np.concatenate([np.diag(a) for a in A]) if A else np.zeros(0))
+
+    @staticmethod
+    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls):
+        """Wire the system: ``forces_port`` is the output carrying every other applied
+        spatial force (it feeds the plant too)."""
+        sys = builder.AddNamedSystem("added_mass", AddedMass(plant, hulls,
+                                                             len(wetted_surface.bodies)))
+        builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
+        builder.Connect(forces_port, sys.GetInputPort("applied_spatial_force"))
+        builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
+                        sys.GetInputPort("wetted_area"))
+        builder.Connect(sys.GetOutputPort("generalized_force"),
+                        plant.get_applied_generalized_force_input_port())
+        return sys

@@ -1,0 +1,172 @@
+"""`Slamming`: the force of the growth of the added mass (paper eqs. 14–17, 19).
+
+Continuous form. With the added mass as inertia, conservation of momentum of body and
+entrained water, d/dt[(M + m) V] = F + ṁ V_w, reads (M + m) V̇ = F − ṁ (V − V_w): the
+slamming force is
+
+    F_slam = −ṁ (V − V_w)  while ṁ > 0,   0 while ṁ ≤ 0,
+
+and, from the growth of the added moments of inertia, M_slam = −İ ω (eq. 19). With
+eq. (18), A(t) = A0 S_wet(t)/S0, so Ȧ = A0 Ṡ/S0 and in body axes at the centre of mass
+
+    [M_slam; F_slam] = −max(Ṡ, 0)/S0 · A0 [ω; v − v_w]
+
+(each direction with its own added mass; A0's couplings carry over).
+
+How the paper's discrete form maps onto it: eqs. (14)–(16) give over a step Δt the
+acceleration a = Δm (V_w − V0) / ((M + m + Δm) Δt), and eq. (17) F_slam = M a is the force
+on the body alone. As Δt → 0 this is a = −ṁ (V − V_w)/(M + m), which is exactly the
+acceleration the force above produces on the inertia M + m. Here the force enters the
+equations of motion (where the added-mass system divides it by M + m), so no step size
+appears in the model: the paper's "forces ... calculated in successive time steps" is
+replaced by the exact rate Ṡ.
+
+Ṡ is the derivative of the wetted area (`WettedSurface`, exact clipping) along the current
+motion: the central difference of S_wet at the poses advanced and retarded by h along each
+body's spatial velocity (and the waves at t ± h), h = 1e-4 s (0.5 mm of travel at 5 m/s).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from drake_launch.hydro.panels import (
+    PanelSet,
+    advance_poses,
+    hull_wetted_areas,
+    place,
+    still_water_area_rate,
+)
+from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+from drake_launch.waves.field import WaveSnapshot
+
+STEP = 1e-4
+
+
+@njit(cache=True)
+def _slam_kernel(growth, R, p, w, v, u, p_cm, A0):
+    """Per-hull slamming wrench [m_Bo; f] in W (module docstring).
+
+    growth (nh,): max(Ṡ, 0)/S0; R, p, w, v: pose and spatial velocity (at Bo) of each
+    hull's body; u (nh, 3): water velocity at each centre of mass; p_cm (nh, 3) in B;
+    A0 (nh, 6, 6) in body axes, [rot; trans].
+    """
+    nh = growth.shape[0]
+    out = np.zeros((nh, 6))
+    for k in range(nh):
+        if growth[k] <= 0.0:
+            continue
+        r = R[k] @ p_cm[k]
+        wk = w[k]
+        v_cm = v[k] + np.array([wk[1] * r[2] - wk[2] * r[1], wk[2] * r[0] - wk[0] * r[2],
+                                wk[0] * r[1] - wk[1] * r[0]]) - u[k]
+        V = np.empty(6)
+        V[:3] = R[k].T @ wk
+        V[3:] = R[k].T @ v_cm
+        W = -growth[k] * (A0[k] @ V)
+        m = R[k] @ W[:3]
+        f = R[k] @ W[3:]
+        out[k, :3] = m + np.array([r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                                   r[0] * f[1] - r[1] * f[0]])
+        out[k, 3:] = f
+    return out
+
+
+class Slamming(LeafSystem):
+    """Slamming force and moment on each hull from the growth of its added mass.
+
+    Input ports:
+        wetted_surface: ``WettedState`` from `WettedSurface` (the hulls' poses).
+        body_spatial_velocities: from the plant.
+        wave_field: ``WaveSnapshot`` from `Waves` (water velocity at the centre of mass).
+
+    Output ports:
+        spatial_force: the slamming wrench of each hull whose wetted area grows (at Bo, W).
+        wetted_area_rate: Ṡ of each hull [m²/s].
+    """
+
+    def __init__(self, bodies, hulls):
+        """``bodies``: the HydroBody list of `WettedSurface` (area order); ``hulls``: the
+        AddedMassHull list (A0, S0, reference points), one per body, same order."""
+        super().__init__()
+        self.bodies = list(bodies)
+        self.hulls = list(hulls)
+        self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
+        self.body_indices = [b.body_index for b in self.bodies]
+        self._out = ForceList(self.body_indices)
+        self._S0 = np.array([h.S0 for h in self.hulls], float)
+        self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
+        self._A0 = np.array([h.A0 for h in self.hulls], float).reshape(-1, 6, 6)
+        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
+        self._vels = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._waves = self.DeclareAbstractInputPort(
+            "wave_field", AbstractValue.Make(WaveSnapshot.model()))
+        prereq = [self.input_port_ticket(p.get_index())
+                  for p in (self._wetted, self._vels, self._waves)]
+        # Both outputs read one cached evaluation (the rate costs two clippings).
+        self._cache = self.DeclareCacheEntry(
+            "slamming", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
+            prerequisites_of_calc=set(prereq))
+        declare_spatial_force_output(self, self.CalcSpatialForce, [self._cache.ticket()])
+        self.DeclareVectorOutputPort("wetted_area_rate", BasicVector(len(self.bodies)),
+                                     self._calc_rate,
+                                     prerequisites_of_calc={self._cache.ticket()})
+
+    def area_rate(self, R, p, w, v, waves: WaveSnapshot) -> np.ndarray:
+        """Ṡ of every hull [m²/s] by the central difference along the motion."""
+        ps = self.panel_set
+        if waves.is_still:
+            return still_water_area_rate(ps.V_B, ps.vertex_body, ps.faces, ps.face_body,
+                                         R, p, w, v, STEP)
+        areas = []
+        for sign in (1.0, -1.0):
+            h = sign * STEP
+            Rh, ph = advance_poses(R, p, w, v, h)
+            V_W = place(ps, Rh, ph)[0]
+            depth = WaveSnapshot(waves.field, waves.t + h).elevation(V_W) - V_W[:, 2]
+            areas.append(hull_wetted_areas(V_W, depth, ps.faces, ps.face_body, len(R)))
+        return (areas[0] - areas[1]) / (2 * STEP)
+
+    def wrenches(self, context):
+        """((nh, 6) [m_Bo; f] per hull in W, (nh,) Ṡ)."""
+        ws = self._wetted.Eval(context)
+        vels = self._vels.Eval(context)
+        waves = self._waves.Eval(context)
+        n = len(self.body_indices)
+        w, v = np.empty((n, 3)), np.empty((n, 3))
+        for k, i in enumerate(self.body_indices):
+            w[k] = vels[i].rotational()
+            v[k] = vels[i].translational()
+        rate = self.area_rate(ws.R, ws.p, w, v, waves)
+        growth = np.maximum(rate, 0.0) / self._S0
+        u = np.zeros((n, 3))
+        if not waves.is_still and growth.any():
+            c = ws.p + np.einsum("kij,kj->ki", ws.R, self._p_cm)
+            u = waves.kinematics(c, want_velocity=True)[2]
+        return _slam_kernel(growth, ws.R, ws.p, w, v, u, self._p_cm, self._A0), rate
+
+    def _calc_cache(self, context, value):
+        value.set_value(self.wrenches(context))
+
+    def CalcSpatialForce(self, context, output):
+        W, rate = self._cache.Eval(context)
+        output.set_value(self._out.make(
+            [(i, W[k, 3:], W[k, :3]) for k, i in enumerate(self.body_indices) if rate[k] > 0]))
+
+    def _calc_rate(self, context, output):
+        output.SetFromVector(self._cache.Eval(context)[1])
+
+    @staticmethod
+    def AddToBuilder(builder, plant, waves, wetted_surface, hulls) -> Slamming:
+        sys = builder.AddNamedSystem("slamming", Slamming(wetted_surface.bodies, hulls))
+        builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
+                        sys.GetInputPort("wetted_surface"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        sys.GetInputPort("body_spatial_velocities"))
+        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
+        return sys
