@@ -184,7 +184,7 @@ class AddedMass(LeafSystem):
             W = np.array([F.F_Bq_W.get_coeffs() for F in forces])
             P = np.array([F.p_BoBq_B for F in forces])
             if P.any():
-                for n, F in enumerate(forces):
+                for n in range(len(forces)):
                     if P[n].any():
                         R = plant.EvalBodyPoseInWorld(ctx, self._body(bodies[n])) \
                             .rotation().matrix()

@@ -87,6 +87,7 @@ class Slamming(LeafSystem):
     Output ports:
         spatial_force: the slamming wrench of each hull whose wetted area grows (at Bo, W).
         wetted_area_rate: Ṡ of each hull [m²/s].
+        slamming_wrench: [m_Bo; f] of each hull in turn (6 per hull, W).
     """
 
     def __init__(self, bodies, hulls):
@@ -115,6 +116,9 @@ class Slamming(LeafSystem):
         declare_spatial_force_output(self, self.CalcSpatialForce, [self._cache.ticket()])
         self.DeclareVectorOutputPort("wetted_area_rate", BasicVector(len(self.bodies)),
                                      self._calc_rate,
+                                     prerequisites_of_calc={self._cache.ticket()})
+        self.DeclareVectorOutputPort("slamming_wrench", BasicVector(6 * len(self.bodies)),
+                                     self._calc_wrench,
                                      prerequisites_of_calc={self._cache.ticket()})
 
     def area_rate(self, R, p, w, v, waves: WaveSnapshot) -> np.ndarray:
@@ -160,6 +164,9 @@ class Slamming(LeafSystem):
 
     def _calc_rate(self, context, output):
         output.SetFromVector(self._cache.Eval(context)[1])
+
+    def _calc_wrench(self, context, output):
+        output.SetFromVector(self._cache.Eval(context)[0].ravel())
 
     @staticmethod
     def AddToBuilder(builder, plant, waves, wetted_surface, hulls) -> Slamming:

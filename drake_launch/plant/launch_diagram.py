@@ -250,6 +250,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         diagnostics["added_mass"] = systems["added_mass"].GetOutputPort("added_mass")
     if "slamming" in systems:
         diagnostics["wetted_area_rate"] = systems["slamming"].GetOutputPort("wetted_area_rate")
+        diagnostics["slamming_wrench"] = systems["slamming"].GetOutputPort("slamming_wrench")
     recorder = builder.AddNamedSystem("recorder", LaunchRecorder(
         plant.num_multibody_states(), {k: p.size() for k, p in diagnostics.items()}))
     builder.Connect(plant.get_state_output_port(), recorder.GetInputPort("state"))

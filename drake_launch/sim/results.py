@@ -3,8 +3,9 @@
 Everything here is computed after the run, with one plant context for the kinematics,
 from the step records (state and its derivative, body spatial accelerations, diagnostics
 at every integrator step). The timeseries is sampled uniformly at `simulation.sample_rate`
-(states by cubic Hermite interpolation between steps, diagnostics linearly); the summary's peaks and events are read off the step records, which are exact
-solution points. Columns and the summary are documented in the README ("Outputs").
+(states by cubic Hermite interpolation between steps, diagnostics linearly); the summary's
+peaks and events are read off the step records, which are exact solution points. Columns
+and the summary are documented in the README ("Outputs").
 """
 
 from __future__ import annotations
@@ -133,11 +134,14 @@ def _columns(ld, t, X, A, diag) -> tuple[dict, dict]:
                                        if name in hull_names else np.zeros(n))
     am = diag.get("added_mass")
     k = hull_names.index("module") if "module" in hull_names else None
-    for j, (label, idx) in enumerate((("module_added_mass_x_M", 3), ("module_added_mass_y_M", 4),
-                                      ("module_added_mass_z_M", 5),
-                                      ("module_added_inertia_y_M", 1))):
+    for label, idx in (("module_added_mass_x_M", 3), ("module_added_mass_y_M", 4),
+                       ("module_added_mass_z_M", 5), ("module_added_inertia_y_M", 1)):
         cols[label] = am[:, 6 * k + idx] if (am is not None and k is not None) \
             else np.zeros(n)
+    slam = diag.get("slamming_wrench")
+    for j, ax in enumerate("xyz"):
+        cols[f"module_slamming_force_{ax}"] = slam[:, 6 * k + 3 + j] \
+            if (slam is not None and k is not None) else np.zeros(n)
     rate = diag.get("wetted_area_rate")
     cols["module_wetted_area_rate"] = rate[:, k] if (rate is not None and k is not None) \
         else np.zeros(n)

@@ -1,0 +1,128 @@
+"""Added mass as inertia: natural periods against T = 2π √((M + A)/C), a body with three
+times its mass in added mass against the analytic motion, and the ramp's pitch about its
+hinge against the independent hinge moment balance."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from drake_launch.plant.launch_diagram import make_launch_diagram
+from drake_launch.sim.run import run_launch
+from tests.conftest import make_scenario
+from tests.plant.test_ramp_equilibrium import hinge_moment
+
+
+def periods(t, y):
+    """Times between upward zero crossings of y − mean(y), linearly interpolated."""
+    y = y - np.mean(y)
+    i = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    tc = t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])
+    return np.diff(tc)
+
+
+def afloat(*extra):
+    # The module alone (ramp locked out of reach), centre of mass at mid-length so heave and
+    # pitch decouple, no drag and no slamming: an undamped oscillator with added mass.
+    return make_scenario(
+        "ramp.lock_angle_deg=20", "effects.contact=false", "effects.drag=false",
+        "effects.slamming=false", "initial.module.placement=pose",
+        "module.center_of_mass=[6.15, 0.0, 1.09]", "simulation.sample_rate=200", *extra)
+
+
+def module_hull(ld):
+    (h,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+    return h
+
+
+def test_heave_period_of_the_floating_module():
+    s = afloat("simulation.duration=20")
+    m, env = s.module, s.environment
+    T = m.mass / (env.water_density * m.length * m.breadth)
+    s.initial.module.position = [60.0, 0.0, -T - 0.02]
+    ld = make_launch_diagram(s)
+    A33 = module_hull(ld).A0[5, 5]
+    assert A33 > 3 * m.mass  # strip theory: a flat barge entrains ~4 times its mass
+    C33 = env.water_density * env.gravity * m.length * m.breadth
+    expected = 2 * math.pi * math.sqrt((m.mass + A33) / C33)
+    r = run_launch(launch=ld)
+    measured = periods(r.time, r["module_z"])
+    assert len(measured) >= 4
+    assert np.mean(measured) == pytest.approx(expected, rel=0.02)
+    # Without the added mass it would be 1.57 s: the test can tell.
+    assert expected > 2 * 2 * math.pi * math.sqrt(m.mass / C33)
+
+
+def test_pitch_period_of_the_floating_module():
+    s = afloat("simulation.duration=20", "initial.module.rpy_deg=[0, 0.5, 0]")
+    m, env = s.module, s.environment
+    T = m.mass / (env.water_density * m.length * m.breadth)
+    s.initial.module.position = [60.0, 0.0, -T]
+    ld = make_launch_diagram(s)
+    A55 = module_hull(ld).A0[1, 1]
+    V = m.mass / env.water_density
+    GM_L = T / 2 + (m.breadth * m.length**3 / 12) / V - m.center_of_mass[2]
+    C55 = env.water_density * env.gravity * V * GM_L
+    expected = 2 * math.pi * math.sqrt((m.inertia[1] + A55) / C55)
+    r = run_launch(launch=ld)
+    measured = periods(r.time, r["module_pitch_deg"])
+    assert len(measured) >= 4
+    assert np.mean(measured) == pytest.approx(expected, rel=0.02)
+
+
+def test_ramp_pitch_period_about_the_hinge():
+    s = make_scenario("module.present=false", "effects.drag=false", "effects.slamming=false",
+                      "simulation.duration=30", "simulation.sample_rate=200")
+    # Stiffness from the independent hinge moment balance (trimesh volumes): C = −dM/dθ.
+    theta = brentq(lambda a: hinge_moment(a, s), math.radians(1), math.radians(35))
+    d = 1e-4
+    C = -(hinge_moment(theta + d, s) - hinge_moment(theta - d, s)) / (2 * d)
+    ld = make_launch_diagram(s)
+    lay = ld.layout
+    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
+    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
+         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
+    # Added inertia about the hinge: A0 of pontoon and structure (body axes = ramp axes,
+    # about their centres of mass) seen by the hinge rotation V = [e_y; e_y × r].
+    A = 0.0
+    for h in ld.systems["added_mass"].hulls:
+        rc = r_cm if h.name == "ramp_structure" else p_cm
+        ey = np.array([0.0, 1.0, 0.0])
+        V = np.concatenate([ey, np.cross(ey, rc)])
+        A += V @ h.A0 @ V
+    expected = 2 * math.pi * math.sqrt((I + A) / C)
+    s.initial.ramp_angle_deg = math.degrees(theta) + 0.3
+    r = run_launch(launch=make_launch_diagram(s))
+    measured = periods(r.time, r["ramp_angle_deg"])
+    assert len(measured) >= 4
+    assert np.mean(measured) == pytest.approx(expected, rel=0.02)
+    assert A > I  # the pontoon's added inertia dominates: the test can tell
+
+
+def test_three_times_its_mass_in_added_mass_is_stable_and_exact():
+    """A submerged box, buoyancy 1.2 × its weight, with heave (and surge, sway) added mass
+    three times its mass: it rises with a = 0.2 g M/(M + 3M) = 0.05 g, at the default
+    integrator settings, from a standing start."""
+    s = make_scenario("ramp.lock_angle_deg=20", "effects.contact=false", "effects.drag=false",
+                      "initial.module.placement=pose", "simulation.duration=3.0",
+                      "module.center_of_mass=[6.15, 0.0, 1.25]")
+    m, rho = s.module, s.environment.water_density
+    volume = m.length * m.breadth * m.height
+    s.module.mass = rho * volume / 1.2
+    s.initial.module.position = [60.0, 0.0, -12.0]
+    # A(S) = A0 S/S0 (eq. 18): choose A0 so that A = 3 M at the submerged wetted area.
+    S_full = 2 * (m.length * m.breadth + m.length * m.height + m.breadth * m.height)
+    ld0 = make_launch_diagram(s)
+    S0 = module_hull(ld0).S0
+    a = 3 * s.module.mass * S0 / S_full
+    s.module.added_mass = [a, a, a, 0.0, 0.0, 0.0]
+    ld = make_launch_diagram(s)
+    r = run_launch(launch=ld)
+    acc = 0.2 * s.module.mass * s.environment.gravity / (4 * s.module.mass)
+    z0 = r["module_z"][0]
+    np.testing.assert_allclose(r["module_z"] - z0, 0.5 * acc * r.time**2, atol=1e-5)
+    np.testing.assert_allclose(r["module_az"], acc, rtol=1e-6)
+    assert np.all(np.abs(r["module_vx"]) < 1e-9)

@@ -1,0 +1,117 @@
+"""Slamming: a flat-bottomed box dropped onto calm water, heeled 10° so that its bottom
+wets progressively, against a momentum solution of the same added-mass law computed
+here; and the effect switches."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from drake_launch.output.write import timeseries_csv
+from drake_launch.plant.launch_diagram import make_launch_diagram
+from drake_launch.scenario.load import load_scenario
+from drake_launch.sim.run import run_launch
+from tests.conftest import REPO, SCENARIO1, make_scenario
+
+PHI = math.radians(10.0)
+W0 = -3.0  # vertical speed at first touch [m/s]
+A_ISO = 43626.0  # isotropic translational added mass at the reference wetted area [kg]
+
+
+def drop_scenario():
+    # Rotation is frozen by a huge inertia and the added mass is isotropic in translation,
+    # so the box falls straight at a fixed heel: a one-degree-of-freedom problem.
+    s = make_scenario(
+        "ramp.lock_angle_deg=20", "effects.contact=false", "effects.drag=false",
+        "initial.module.placement=pose", "module.center_of_mass=[6.15, 0.0, 1.25]",
+        "module.inertia=[1e12, 1e12, 1e12]",
+        f"module.added_mass=[{A_ISO}, {A_ISO}, {A_ISO}, 0, 0, 0]",
+        "simulation.duration=0.3", "simulation.sample_rate=1000",
+        "initial.module.rpy_deg=[10, 0, 0]", f"initial.module.velocity=[0, 0, {W0}]")
+    m = s.module
+    R = np.array([[1, 0, 0], [0, math.cos(PHI), -math.sin(PHI)],
+                  [0, math.sin(PHI), math.cos(PHI)]])
+    corners = np.array([[0, y, z] for y in (-m.breadth / 2, m.breadth / 2) for z in (0, m.height)])
+    z_low = (corners @ R.T)[:, 2].min()
+    s.initial.module.position = [60.0, 0.0, 1e-3 - z_low]  # lowest edge 1 mm above water
+    return s
+
+
+def wedge_geometry(d, L, B):
+    """Immersed volume, wetted area and dS/dd of the heeled box at penetration d of its
+    lowest edge, while only the bottom and one side wall are wet (d < B sin φ): the
+    section is a right triangle with legs d/sin φ (bottom) and d/cos φ (wall)."""
+    d = max(d, 0.0)
+    bw, sw = d / math.sin(PHI), d / math.cos(PHI)
+    a = 0.5 * bw * sw
+    return L * a, L * (bw + sw) + 2 * a, L * (1 / math.sin(PHI) + 1 / math.cos(PHI)) \
+        + 4 * d / math.sin(2 * PHI)
+
+
+def test_drop_matches_the_momentum_solution():
+    s = drop_scenario()
+    m, env = s.module, s.environment
+    L, B = m.length, m.breadth
+    rho, g = env.water_density, env.gravity
+    # S0: the wetted area floating level at T = M/(ρ L B), by hand.
+    T = m.mass / (rho * L * B)
+    S0 = L * B + 2 * (L + B) * T
+    ld = make_launch_diagram(s)
+    (hull,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+    assert hull.S0 == pytest.approx(S0, rel=1e-9)
+
+    def rhs(t, y):
+        # (M + A) dw/dt = −M g + ρ g V − (dA/dt) w with A = A0 S/S0 and dA/dt only > 0:
+        # the momentum balance of body and entrained water, d/dt[(M + A) w] = F.
+        z, w = y
+        V, S, dS = wedge_geometry(-z, L, B)
+        Adot = A_ISO * max(dS * (-w), 0.0) / S0 if -z > 0 else 0.0
+        return [w, (-m.mass * g + rho * g * V - Adot * w) / (m.mass + A_ISO * S / S0)]
+
+    sol = solve_ivp(rhs, (0.0, 0.3), [1e-3, W0], rtol=1e-11, atol=1e-12, dense_output=True,
+                    max_step=1e-4)
+    t_ref = np.linspace(0.0, 0.3, 3001)
+    z_ref, w_ref = sol.sol(t_ref)
+    assert -z_ref.min() < B * math.sin(PHI)  # stays in the wedge phase the formula covers
+    F_ref = np.array([A_ISO * max(wedge_geometry(-z, L, B)[2] * (-w), 0.0) / S0 * (-w)
+                      if -z > 0 else 0.0 for z, w in zip(z_ref, w_ref, strict=True)])
+    i_ref = int(np.argmax(F_ref))
+
+    r = run_launch(launch=ld)
+    st = r.steps  # exact solution points of the integrator
+    F = st["module_slamming_force_z"]
+    k = int(np.argmax(F))
+    # Peak: the model clips panels exactly and differentiates the wetted area along the
+    # motion; 1 % covers that difference and the integrator's 1e-3 accuracy.
+    assert F[k] == pytest.approx(F_ref[i_ref], rel=0.01)
+    # The maximum is flat (within 0.1 % of the peak for ±10 ms), so its time is only
+    # defined to about that: 15 ms.
+    assert abs(st["time"][k] - t_ref[i_ref]) < 0.015
+    # The whole history: force within 1 % of the peak, velocity within 0.2 %.
+    F_at = np.interp(st["time"], t_ref, F_ref)
+    assert np.max(np.abs(F - F_at)) < 0.01 * F_ref.max()
+    np.testing.assert_allclose(st["module_vz"], np.interp(st["time"], t_ref, w_ref),
+                               rtol=2e-3)
+    # And the slamming really slows the entry: without it the box would be faster.
+    assert st["module_vz"][-1] > W0
+
+
+def test_off_switches_give_the_foundation_model_exactly():
+    """Added mass and slamming off: the Diagram has none of their systems, and scenario 1
+    gives the foundation model's timeseries to the last printed digit.
+
+    tests/data/foundation_scenario1_3s.csv was written by the issue-2 model (hydrostatics,
+    drag, contact, stop) once the output was recorded at the integrator's steps; any change
+    to what the foundation computes shows up here."""
+    s = load_scenario(SCENARIO1, ["simulation.duration=3.0", "simulation.sample_rate=50",
+                                  "effects.added_mass=false", "effects.slamming=false"])
+    ld = make_launch_diagram(s)
+    assert "added_mass" not in ld.systems and "slamming" not in ld.systems
+    r = run_launch(launch=ld)
+    golden = (REPO / "tests" / "data" / "foundation_scenario1_3s.csv").read_text()
+    got = timeseries_csv({k: v for k, v in r.columns.items()
+                          if k in golden.splitlines()[0].split(",")})
+    assert got == golden
