@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.hydro.wetted import WettedState
 from drake_launch.plant.ports import (
@@ -84,6 +84,7 @@ class PanelDrag(LeafSystem):
 
     Output ports:
         spatial_force: one ``ExternallyAppliedSpatialForce`` per wetted hull, at Bo, in W.
+        wrenches: [m_Bo; f] of each hull in turn (6 per hull, W), for the records.
     """
 
     def __init__(self, rho: float, bodies: list):
@@ -103,12 +104,11 @@ class PanelDrag(LeafSystem):
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model())
         )
-        declare_spatial_force_output(
-            self,
-            self.CalcSpatialForce,
-            [self.input_port_ticket(p.get_index())
-             for p in (self._wetted, self._vels, self._waves)],
-        )
+        prereq = [self.input_port_ticket(p.get_index())
+                  for p in (self._wetted, self._vels, self._waves)]
+        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
+        self.DeclareVectorOutputPort("wrenches", BasicVector(6 * nb), self._calc_wrenches,
+                                     prerequisites_of_calc=set(prereq))
 
     def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
         """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W."""
@@ -124,6 +124,12 @@ class PanelDrag(LeafSystem):
             _, _, u = waves.kinematics(P.wetted_centroid, want_velocity=True)
         return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
                             w, v, ws.p, self.rho, self.C_F, self.C_P)
+
+    def _calc_wrenches(self, context, output):
+        ws = self._wetted.Eval(context)
+        W = (np.zeros((len(self.body_indices), 6)) if ws.panels.is_dry else
+             self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context)))
+        output.SetFromVector(W.ravel())
 
     def CalcSpatialForce(self, context, output):
         ws = self._wetted.Eval(context)

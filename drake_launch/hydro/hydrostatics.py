@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.hydro.panels import pressure_wrenches
 from drake_launch.hydro.wetted import WettedState
@@ -44,6 +44,7 @@ class Hydrostatics(LeafSystem):
     Output ports:
         spatial_force: one ``ExternallyAppliedSpatialForce`` per wetted hull, applied at
             the body origin Bo (moment about Bo), expressed in W.
+        wrenches: [m_Bo; f] of each hull in turn (6 per hull, W), for the records.
     """
 
     def __init__(self, rho: float, g: float, bodies: list):
@@ -57,12 +58,11 @@ class Hydrostatics(LeafSystem):
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model())
         )
-        declare_spatial_force_output(
-            self,
-            self.CalcSpatialForce,
-            [self.input_port_ticket(self._wetted.get_index()),
-             self.input_port_ticket(self._waves.get_index())],
-        )
+        prereq = [self.input_port_ticket(self._wetted.get_index()),
+                  self.input_port_ticket(self._waves.get_index())]
+        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
+        self.DeclareVectorOutputPort("wrenches", BasicVector(6 * len(self.body_indices)),
+                                     self._calc_wrenches, prerequisites_of_calc=set(prereq))
 
     def wrenches(self, ws: WettedState, waves: WaveSnapshot) -> np.ndarray:
         """(nb, 6) [m_Bo; f] on each hull (W), scaled by its displacement fraction."""
@@ -70,6 +70,12 @@ class Hydrostatics(LeafSystem):
         w = pressure_wrenches(ws.panels.sub_vertices, ws.panels.sub_area_vectors, p,
                               ws.sub_body, ws.p)
         return w * self.fraction[:, None]
+
+    def _calc_wrenches(self, context, output):
+        ws = self._wetted.Eval(context)
+        w = (np.zeros((len(self.body_indices), 6)) if ws.panels.is_dry
+             else self.wrenches(ws, self._waves.Eval(context)))
+        output.SetFromVector(w.ravel())
 
     def CalcSpatialForce(self, context, output):
         ws = self._wetted.Eval(context)

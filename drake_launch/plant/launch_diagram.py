@@ -246,6 +246,9 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         diagnostics["stop_torque"] = systems["ramp_stop"].GetOutputPort("stop_torque")
     if "wetted_surface" in systems:
         diagnostics["wetted_area"] = systems["wetted_surface"].GetOutputPort("wetted_area")
+    for name in ("hydrostatics", "panel_drag"):
+        if name in systems:
+            diagnostics[f"{name}_wrenches"] = systems[name].GetOutputPort("wrenches")
     if "added_mass" in systems:
         diagnostics["added_mass"] = systems["added_mass"].GetOutputPort("added_mass")
     if "slamming" in systems:

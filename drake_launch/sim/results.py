@@ -138,10 +138,12 @@ def _columns(ld, t, X, A, diag) -> tuple[dict, dict]:
                        ("module_added_mass_z_M", 5), ("module_added_inertia_y_M", 1)):
         cols[label] = am[:, 6 * k + idx] if (am is not None and k is not None) \
             else np.zeros(n)
-    slam = diag.get("slamming_wrench")
-    for j, ax in enumerate("xyz"):
-        cols[f"module_slamming_force_{ax}"] = slam[:, 6 * k + 3 + j] \
-            if (slam is not None and k is not None) else np.zeros(n)
+    for key, label in (("hydrostatics_wrenches", "hydrostatic"), ("panel_drag_wrenches", "drag"),
+                       ("slamming_wrench", "slamming")):
+        W = diag.get(key)
+        for j, ax in enumerate("xyz"):
+            cols[f"module_{label}_force_{ax}"] = W[:, 6 * k + 3 + j] \
+                if (W is not None and k is not None) else np.zeros(n)
     rate = diag.get("wetted_area_rate")
     cols["module_wetted_area_rate"] = rate[:, k] if (rate is not None and k is not None) \
         else np.zeros(n)
