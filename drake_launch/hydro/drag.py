@@ -18,6 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_launch.hydro.panels import interpolate_on_panels
 from drake_launch.hydro.wetted import WettedState
 from drake_launch.plant.ports import (
     ForceList,
@@ -87,9 +88,11 @@ class PanelDrag(LeafSystem):
         wrenches: [m_Bo; f] of each hull in turn (6 per hull, W), for the records.
     """
 
-    def __init__(self, rho: float, bodies: list):
+    def __init__(self, rho: float, bodies: list, faces: np.ndarray):
+        """``faces``: the (nf, 3) global faces of the `WettedSurface` panel set."""
         super().__init__()
         self.rho = float(rho)
+        self._faces = faces
         self.body_indices = [b.body_index for b in bodies]
         self.C_F = np.array([b.C_F for b in bodies], float)
         self.C_P = np.array([b.C_P for b in bodies], float)
@@ -118,10 +121,13 @@ class PanelDrag(LeafSystem):
             w[k] = V.rotational()
             v[k] = V.translational()
         P = ws.panels
-        if waves.is_still:
+        if ws.surface is None:
             u = np.zeros_like(P.wetted_centroid)
         else:
-            _, _, u = waves.kinematics(P.wetted_centroid, want_velocity=True)
+            # The water velocity at the vertices comes with the surface (same pass over the
+            # components); it is interpolated linearly to each wetted centroid.
+            u = interpolate_on_panels(ws.V_W, self._faces, ws.surface[5], P.panel_index,
+                                      P.wetted_centroid)
         return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
                             w, v, ws.p, self.rho, self.C_F, self.C_P)
 
@@ -143,7 +149,8 @@ class PanelDrag(LeafSystem):
 
     @staticmethod
     def AddToBuilder(builder, plant, wetted_surface, waves, rho: float) -> PanelDrag:
-        sys = builder.AddNamedSystem("panel_drag", PanelDrag(rho, wetted_surface.bodies))
+        sys = builder.AddNamedSystem(
+            "panel_drag", PanelDrag(rho, wetted_surface.bodies, wetted_surface.panel_set.faces))
         builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
                         sys.GetInputPort("wetted_surface"))
         builder.Connect(plant.get_body_spatial_velocities_output_port(),

@@ -22,16 +22,14 @@ def panel_pressures(ws: WettedState, waves: WaveSnapshot, rho: float, g: float) 
     """(s, 3) gauge pressure [Pa] at the corners of the wetted sub-triangles.
 
     Still water: ρ g d (d ≥ 0 the corner's depth, zero on the cut edge). Waves: hydrostatic
-    plus Froude–Krylov, ρ g (−z) + p_dyn(x) with Wheeler stretching (waves/field.py).
+    plus Froude–Krylov, ρ g (−z) + p_dyn = ρ g d + (p_dyn − ρ g ζ), the bracket evaluated
+    at the hull's vertices with Wheeler stretching (waves/kernels.py); on a cut, which lies
+    on the surface, the total pressure is exactly zero (the stretched profile is 1 there).
     """
-    sub = ws.panels.sub_vertices
-    if waves.is_still:
-        return rho * g * ws.panels.sub_depths
-    pts = sub.reshape(-1, 3)
-    _, p_dyn, _ = waves.kinematics(pts, want_velocity=False)
-    p = rho * g * (-pts[:, 2]) + p_dyn
-    # Corners on the cut edge are on the surface; numerical noise there must not pull.
-    return np.maximum(p, 0.0).reshape(sub.shape[:-1])
+    p = rho * g * ws.panels.sub_depths
+    if not waves.is_still:
+        p = np.maximum(p + ws.panels.sub_extra, 0.0)
+    return p
 
 
 class Hydrostatics(LeafSystem):

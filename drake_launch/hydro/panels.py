@@ -136,6 +136,8 @@ class WettedPanels:
         wetted_area: (m,) wetted area of each wetted panel [m²].
         wetted_centroid: (m, 3) centroid of each panel's wetted part [m].
         unit_normal: (m, 3) outward unit normal of each wetted panel.
+        sub_extra: (s, 3) a vertex field carried to the sub-triangle corners (0 on a cut):
+            in waves the pressure correction p_dyn − ρ g ζ, which vanishes on the surface.
     """
 
     sub_vertices: np.ndarray
@@ -146,6 +148,7 @@ class WettedPanels:
     wetted_area: np.ndarray
     wetted_centroid: np.ndarray
     unit_normal: np.ndarray
+    sub_extra: np.ndarray = None
 
     @property
     def total_wetted_area(self) -> float:
@@ -165,11 +168,12 @@ def _cut_edge(pa, pb, da, db, out):
 
 
 @njit(cache=True)
-def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
+def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area, extra_v):
     """Compiled loop of `wet_panels` (see there)."""
     nf = faces.shape[0]
     sub = np.empty((2 * nf, 3, 3))
     subd = np.empty((2 * nf, 3))
+    subx = np.empty((2 * nf, 3))
     subS = np.empty((2 * nf, 3))
     subp = np.empty(2 * nf, np.int64)
     index = np.empty(nf, np.int64)
@@ -181,6 +185,7 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
     d = np.empty(3)
     q = np.empty((3, 3))
     e = np.empty(3)
+    xv = np.empty(3)
     i01 = np.empty(3)
     i02 = np.empty(3)
     for f in range(nf):
@@ -196,6 +201,7 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
                 for j in range(3):
                     sub[ns, c, j] = V_W[faces[f, c], j]
                 subd[ns, c] = d[c]
+                subx[ns, c] = extra_v[faces[f, c]]
             for j in range(3):
                 subS[ns, j] = S_W[f, j]
                 wc[nw, j] = (sub[ns, 0, j] + sub[ns, 1, j] + sub[ns, 2, j]) / 3.0
@@ -216,6 +222,7 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
         for c in range(3):
             cc = (r + c) % 3
             e[c] = d[cc]
+            xv[c] = extra_v[faces[f, cc]]
             for j in range(3):
                 q[c, j] = V_W[faces[f, cc], j]
         _cut_edge(q[0], q[1], e[0], e[1], i01)
@@ -230,6 +237,9 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
             subd[ns, 0] = e[0]
             subd[ns, 1] = 0.0
             subd[ns, 2] = 0.0
+            subx[ns, 0] = xv[0]
+            subx[ns, 1] = 0.0
+            subx[ns, 2] = 0.0
             ns += 1
         else:
             # Quadrilateral (I01, q1, q2, I02) as (I01, q1, q2) and (I01, q2, I02).
@@ -246,6 +256,12 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
             subd[ns + 1, 0] = 0.0
             subd[ns + 1, 1] = e[2]
             subd[ns + 1, 2] = 0.0
+            subx[ns, 0] = 0.0
+            subx[ns, 1] = xv[1]
+            subx[ns, 2] = xv[2]
+            subx[ns + 1, 0] = 0.0
+            subx[ns + 1, 1] = xv[2]
+            subx[ns + 1, 2] = 0.0
             ns += 2
         atot = 0.0
         for j in range(3):
@@ -280,7 +296,7 @@ def _clip_kernel(V_W, depth_v, faces, S_W, n_W, area):
         index[nw] = f
         nw += 1
     return (sub[:ns], subd[:ns], subS[:ns], subp[:ns], index[:nw], wa[:nw], wc[:nw],
-            wn[:nw])
+            wn[:nw], subx[:ns])
 
 
 def wet_panels(
@@ -290,6 +306,7 @@ def wet_panels(
     S_W: np.ndarray,
     n_W: np.ndarray,
     area: np.ndarray,
+    vertex_extra: np.ndarray | None = None,
 ) -> WettedPanels:
     """The wetted surface of panels whose vertices are at V_W with depths vertex_depth.
 
@@ -305,11 +322,15 @@ def wet_panels(
         S_W: (nf, 3) outward area vectors of the whole panels in W [m²].
         n_W: (nf, 3) outward unit normals in W.
         area: (nf,) panel areas [m²].
+        vertex_extra: (nv,) a field carried to the corners (`WettedPanels.sub_extra`).
     """
     c = np.ascontiguousarray
+    if vertex_extra is None:
+        vertex_extra = np.zeros(len(vertex_depth))
     return WettedPanels(*_clip_kernel(c(V_W, dtype=float), c(vertex_depth, dtype=float),
                                       c(faces, dtype=np.int64), c(S_W, dtype=float),
-                                      c(n_W, dtype=float), c(area, dtype=float)))
+                                      c(n_W, dtype=float), c(area, dtype=float),
+                                      c(vertex_extra, dtype=float)))
 
 
 def clip_triangles(triangles_W: np.ndarray, depths: np.ndarray) -> WettedPanels:
@@ -457,21 +478,61 @@ def advance_poses(R, p, w, v, h):
 
 
 @njit(cache=True)
-def still_water_area_rate(V_B, vertex_body, faces, face_body, R, p, w, v, h):
-    """(nb,) dS_wet/dt of each hull in still water: central difference of the wetted areas
-    at the poses advanced and retarded by h along each body's spatial velocity."""
-    nb = R.shape[0]
+def wetted_area_rate(V_W, vertex_body, faces, face_body, p, w, v, depth, zt, zx, zy, h):
+    """(nb,) dS_wet/dt of each hull: the central difference of the wetted areas with every
+    vertex moved by ±h along its rigid-body velocity v_i = v_b + ω_b × (V_i − p_b) and its
+    depth changed by ±h ḋ_i, ḋ_i = ∂ζ/∂t + (∂ζ/∂x) v_ix + (∂ζ/∂y) v_iy − v_iz (zeros for
+    ζ's rates in still water)."""
+    nb = p.shape[0]
+    nv = V_W.shape[0]
     out = np.zeros(nb)
+    Vh = np.empty((nv, 3))
+    dh = np.empty(nv)
     for sign in (1.0, -1.0):
-        Rh, ph = advance_poses(R, p, w, v, sign * h)
-        nv = V_B.shape[0]
-        V_W = np.empty((nv, 3))
-        depth = np.empty(nv)
+        sh = sign * h
         for i in range(nv):
             b = vertex_body[i]
-            for j in range(3):
-                V_W[i, j] = (Rh[b, j, 0] * V_B[i, 0] + Rh[b, j, 1] * V_B[i, 1]
-                             + Rh[b, j, 2] * V_B[i, 2] + ph[b, j])
-            depth[i] = -V_W[i, 2]
-        out += sign * hull_wetted_areas(V_W, depth, faces, face_body, nb)
+            rx = V_W[i, 0] - p[b, 0]
+            ry = V_W[i, 1] - p[b, 1]
+            rz = V_W[i, 2] - p[b, 2]
+            vx = v[b, 0] + w[b, 1] * rz - w[b, 2] * ry
+            vy = v[b, 1] + w[b, 2] * rx - w[b, 0] * rz
+            vz = v[b, 2] + w[b, 0] * ry - w[b, 1] * rx
+            Vh[i, 0] = V_W[i, 0] + sh * vx
+            Vh[i, 1] = V_W[i, 1] + sh * vy
+            Vh[i, 2] = V_W[i, 2] + sh * vz
+            dh[i] = depth[i] + sh * (zt[i] + zx[i] * vx + zy[i] * vy - vz)
+        out += sign * hull_wetted_areas(Vh, dh, faces, face_body, nb)
     return out / (2.0 * h)
+
+
+@njit(cache=True)
+def interpolate_on_panels(V_W, faces, values, panel_index, points):
+    """(m, d) linear (barycentric) interpolation of a vertex field values (nv, d) at points
+    (m, 3) lying on the panels panel_index (m,)."""
+    m = panel_index.shape[0]
+    d = values.shape[1]
+    out = np.zeros((m, d))
+    for r in range(m):
+        f = panel_index[r]
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        e1x, e1y, e1z = V_W[i1, 0] - V_W[i0, 0], V_W[i1, 1] - V_W[i0, 1], V_W[i1, 2] - V_W[i0, 2]
+        e2x, e2y, e2z = V_W[i2, 0] - V_W[i0, 0], V_W[i2, 1] - V_W[i0, 1], V_W[i2, 2] - V_W[i0, 2]
+        qx = points[r, 0] - V_W[i0, 0]
+        qy = points[r, 1] - V_W[i0, 1]
+        qz = points[r, 2] - V_W[i0, 2]
+        d11 = e1x * e1x + e1y * e1y + e1z * e1z
+        d12 = e1x * e2x + e1y * e2y + e1z * e2z
+        d22 = e2x * e2x + e2y * e2y + e2z * e2z
+        q1 = qx * e1x + qy * e1y + qz * e1z
+        q2 = qx * e2x + qy * e2y + qz * e2z
+        den = d11 * d22 - d12 * d12
+        if den <= 0.0:
+            l1 = l2 = 1.0 / 3.0
+        else:
+            l1 = (d22 * q1 - d12 * q2) / den
+            l2 = (d11 * q2 - d12 * q1) / den
+        l0 = 1.0 - l1 - l2
+        for c in range(d):
+            out[r, c] = l0 * values[i0, c] + l1 * values[i1, c] + l2 * values[i2, c]
+    return out

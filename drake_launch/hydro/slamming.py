@@ -22,8 +22,9 @@ appears in the model: the paper's "forces ... calculated in successive time step
 replaced by the exact rate Ṡ.
 
 Ṡ is the derivative of the wetted area (`WettedSurface`, exact clipping) along the current
-motion: the central difference of S_wet at the poses advanced and retarded by h along each
-body's spatial velocity (and the waves at t ± h), h = 1e-4 s (0.5 mm of travel at 5 m/s).
+motion: the central difference of S_wet with every hull vertex moved by ±h along its
+rigid-body velocity and its depth below the surface changed by ±h ḋ (ḋ from the vertex
+velocity and the surface's own rates ∂ζ/∂t, ∇ζ), h = 1e-4 s (0.5 mm of travel at 5 m/s).
 """
 
 from __future__ import annotations
@@ -34,13 +35,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from drake_launch.hydro.panels import (
-    PanelSet,
-    advance_poses,
-    hull_wetted_areas,
-    place,
-    still_water_area_rate,
-)
+from drake_launch.hydro.panels import PanelSet, wetted_area_rate
 from drake_launch.plant.ports import ForceList, declare_spatial_force_output
 from drake_launch.waves.field import WaveSnapshot
 
@@ -102,6 +97,7 @@ class Slamming(LeafSystem):
         self._S0 = np.array([h.S0 for h in self.hulls], float)
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
         self._A0 = np.array([h.A0 for h in self.hulls], float).reshape(-1, 6, 6)
+        self._zeros = np.zeros(len(self.panel_set.V_B))
         self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
         self._vels = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
@@ -121,20 +117,16 @@ class Slamming(LeafSystem):
                                      self._calc_wrench,
                                      prerequisites_of_calc={self._cache.ticket()})
 
-    def area_rate(self, R, p, w, v, waves: WaveSnapshot) -> np.ndarray:
-        """Ṡ of every hull [m²/s] by the central difference along the motion."""
+    def area_rate(self, ws, w, v) -> np.ndarray:
+        """Ṡ of every hull [m²/s] (module docstring; `panels.wetted_area_rate`)."""
         ps = self.panel_set
-        if waves.is_still:
-            return still_water_area_rate(ps.V_B, ps.vertex_body, ps.faces, ps.face_body,
-                                         R, p, w, v, STEP)
-        areas = []
-        for sign in (1.0, -1.0):
-            h = sign * STEP
-            Rh, ph = advance_poses(R, p, w, v, h)
-            V_W = place(ps, Rh, ph)[0]
-            depth = WaveSnapshot(waves.field, waves.t + h).elevation(V_W) - V_W[:, 2]
-            areas.append(hull_wetted_areas(V_W, depth, ps.faces, ps.face_body, len(R)))
-        return (areas[0] - areas[1]) / (2 * STEP)
+        if ws.surface is None:
+            z = self._zeros if self._zeros.size == ws.V_W.shape[0] else np.zeros(len(ws.V_W))
+            zt = zx = zy = z
+        else:
+            _, zt, zx, zy, _, _ = ws.surface
+        return wetted_area_rate(ws.V_W, ps.vertex_body, ps.faces, ps.face_body, ws.p, w, v,
+                                ws.vertex_depth, zt, zx, zy, STEP)
 
     def wrenches(self, context):
         """((nh, 6) [m_Bo; f] per hull in W, (nh,) Ṡ)."""
@@ -146,12 +138,12 @@ class Slamming(LeafSystem):
         for k, i in enumerate(self.body_indices):
             w[k] = vels[i].rotational()
             v[k] = vels[i].translational()
-        rate = self.area_rate(ws.R, ws.p, w, v, waves)
+        rate = self.area_rate(ws, w, v)
         growth = np.maximum(rate, 0.0) / self._S0
         u = np.zeros((n, 3))
         if not waves.is_still and growth.any():
             c = ws.p + np.einsum("kij,kj->ki", ws.R, self._p_cm)
-            u = waves.kinematics(c, want_velocity=True)[2]
+            u = waves.velocity(c)
         return _slam_kernel(growth, ws.R, ws.p, w, v, u, self._p_cm, self._A0), rate
 
     def _calc_cache(self, context, value):

@@ -30,6 +30,8 @@ class WettedState:
         panels: the wetted panels of all hulls together.
         panel_body: (m,) hull of each wetted panel; sub_body: (s,) of each sub-triangle.
         wetted_area: (nb,) wetted area of each hull [m²].
+        vertex_depth: (nv,) depth of each vertex below the local surface [m].
+        surface: in waves, (ζ, ∂ζ/∂t, ∂ζ/∂x, ∂ζ/∂y, c, u) at the vertices (else None).
     """
 
     bodies: list
@@ -40,6 +42,8 @@ class WettedState:
     panel_body: np.ndarray
     sub_body: np.ndarray
     wetted_area: np.ndarray
+    vertex_depth: np.ndarray = None
+    surface: tuple = None  # in waves: (ζ, ζ_t, ζ_x, ζ_y, c) at the vertices
 
     def hull(self, k: int) -> WettedPanels:
         """The wetted panels of hull k alone."""
@@ -59,15 +63,19 @@ def wet_hulls(panel_set: PanelSet, bodies: list, R: np.ndarray, p: np.ndarray,
               waves: WaveSnapshot) -> WettedState:
     """Clip all hulls with body poses R, p at the water surface of ``waves``."""
     V_W, S_W, n_W = place(panel_set, R, p)
+    surface = None
     if waves.is_still:
         depth_v = -V_W[:, 2]
+        extra = None
     else:
-        depth_v = waves.elevation(V_W) - V_W[:, 2]
-    panels = wet_panels(V_W, panel_set.faces, depth_v, S_W, n_W, panel_set.area)
+        surface = waves.surface(V_W)  # ζ, ζ_t, ζ_x, ζ_y, pressure correction, u
+        depth_v = surface[0] - V_W[:, 2]
+        extra = surface[4]
+    panels = wet_panels(V_W, panel_set.faces, depth_v, S_W, n_W, panel_set.area, extra)
     panel_body = panel_set.face_body[panels.panel_index]
     nb = len(bodies)
     return WettedState(bodies, R, p, V_W, panels, panel_body, panel_body[panels.sub_panel],
-                       per_body_sum(panels.wetted_area, panel_body, nb))
+                       per_body_sum(panels.wetted_area, panel_body, nb), depth_v, surface)
 
 
 class WettedSurface(LeafSystem):

@@ -44,6 +44,7 @@ from drake_launch.plant import sdf
 from drake_launch.plant.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
 from drake_launch.scenario.schema import Scenario
 from drake_launch.sim.recorder import LaunchRecorder
+from drake_launch.waves import sea_states
 from drake_launch.waves.field import WaveField
 from drake_launch.waves.system import Waves
 
@@ -98,17 +99,30 @@ class LaunchDiagram:
 
 
 def wave_field_for(s: Scenario) -> WaveField:
+    """The scenario's sea (`waves/sea_states.py`); still water unless `effects.waves`."""
     env = s.environment
     depth = env.water_depth if env.water_depth is not None else math.inf
-    if not s.effects.waves or s.waves.regular.height == 0.0:
+    kw = dict(depth=depth, rho=env.water_density, g=env.gravity, ramp_time=s.waves.ramp_time)
+    if not s.effects.waves:
         return WaveField.still(rho=env.water_density, g=env.gravity, depth=depth)
-    w = s.waves.regular
-    omega = 2 * math.pi / w.period
-    return WaveField(
-        amplitude=[w.height / 2], omega=[omega], phase=[omega * w.phase_shift],
-        direction=[math.radians(w.direction_deg)], depth=depth, rho=env.water_density,
-        g=env.gravity, ramp_time=s.waves.ramp_time,
-    )
+    w = s.waves
+    if w.sea == "regular":
+        r = w.regular
+        if r.height == 0.0:
+            return WaveField.still(rho=env.water_density, g=env.gravity, depth=depth)
+        comps = sea_states.regular_components(r.height, r.period, r.phase_shift,
+                                              r.direction_deg)
+    elif w.sea == "spectrum":
+        sp = w.spectrum
+        comps = sea_states.spectrum_components(
+            sp.kind, sp.hs, sp.tp, sp.gamma, sp.direction_deg, sp.spreading_s, sp.components,
+            sp.directions, sp.f_min_factor, sp.f_max_factor, s.seed)
+    elif w.sea == "table":
+        comps = sea_states.table_components(w.table)
+    else:
+        comps = sea_states.record_components(w.record, w.record_direction_deg,
+                                             w.record_components)
+    return WaveField(*comps, **kw)
 
 
 def _model_directory(s: Scenario, layout: Layout) -> Path:

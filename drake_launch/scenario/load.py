@@ -151,10 +151,10 @@ def check_consistency(s: Scenario, source: str = ""):
         raise ScenarioError(source, "effects.slamming",
                             "slamming is the growth of the added mass: it needs "
                             "effects.added_mass = true")
-    for name in ("wind",):
-        if getattr(s.effects, name):
-            raise ScenarioError(source, f"effects.{name}",
-                                "this effect is not built yet in this release; set it to false")
+    if s.effects.waves and s.waves.sea in ("table", "record"):
+        key = f"waves.{s.waves.sea}"
+        if not getattr(s.waves, s.waves.sea):
+            raise ScenarioError(source, key, f"waves.sea = {s.waves.sea} needs a CSV file here")
 
 
 def _set_path(data: dict, dotted: str, value, source: str):
@@ -201,10 +201,16 @@ def scenario_from_data(data: dict, source: str = "<data>", base_dir: Path | None
         raise ScenarioError(source, "<top level>", str(exc)) from None
     check_consistency(scenario, source)
     base = Path(base_dir) if base_dir else Path.cwd()
+    def resolve(value):
+        if not value or value.startswith("package://"):
+            return value
+        p = Path(value).expanduser()
+        return str(p if p.is_absolute() else (base / p).resolve())
+
     for section in (scenario.module, scenario.pontoon):
-        if section.hull_mesh and not section.hull_mesh.startswith("package://"):
-            p = Path(section.hull_mesh).expanduser()
-            section.hull_mesh = str(p if p.is_absolute() else (base / p).resolve())
+        section.hull_mesh = resolve(section.hull_mesh)
+    scenario.waves.table = resolve(scenario.waves.table)
+    scenario.waves.record = resolve(scenario.waves.record)
     return scenario
 
 

@@ -206,8 +206,8 @@ class Effects:
     contact: bool = P(True, doc="node contact module/ramp/deck (eqs. 6-9)")
     added_mass: bool = P(True, doc="added mass as inertia (eqs. 10-13, 18), strip theory")
     slamming: bool = P(True, doc="slamming from the growth of added mass (eqs. 14-17, 19)")
-    waves: bool = P(False, doc="waves (eqs. 20-30); false = still water")
-    wind: bool = P(False, doc="wind on the module: issue 4, not yet built")
+    waves: bool = P(False, doc="waves (eqs. 20-30, `waves`); false = still water")
+    wind: bool = P(False, doc="wind on the module's dry faces (`wind`)")
 
 
 @dataclasses.dataclass
@@ -222,9 +222,52 @@ class RegularWave:
 
 
 @dataclasses.dataclass
+class SpectrumConfig:
+    kind: str = P("jonswap", choices=("jonswap", "pierson_moskowitz"),
+                  doc="spectral shape (wavespectra)")
+    hs: float = P(3.0, 0.0, 20.0, "significant wave height Hs = 4 sqrt(m0)", "m")
+    tp: float = P(8.0, 1.0, 30.0, "peak period", "s", lo_open=True)
+    gamma: float = P(3.3, 1.0, 10.0, "JONSWAP peak enhancement (3.3: North Sea mean)")
+    direction_deg: float = P(0.0, -360.0, 360.0,
+                             "mean travel direction from +x_W (aft) towards +y_W", "deg")
+    spreading_s: float = P(0.0, 0.0, 100.0,
+                           "cos-2s spreading exponent s; 0 = long-crested")
+    directions: int = P(1, 1, 100, "direction bins over mean +-90 deg (with spreading)")
+    components: int = P(200, 1, 5000, "total number of regular components")
+    f_min_factor: float = P(0.5, 0.05, 1.0, "lowest frequency / peak frequency",
+                            lo_open=True)
+    f_max_factor: float = P(3.0, 1.0, 20.0,
+                            "highest frequency / peak frequency (3 f_p keeps > 99 % of m0 "
+                            "of a JONSWAP spectrum)", lo_open=True)
+
+
+@dataclasses.dataclass
 class WavesConfig:
+    sea: str = P("regular", choices=("regular", "spectrum", "table", "record"),
+                 doc="regular: `regular`; spectrum: `spectrum` (random phases from `seed`); "
+                 "table: CSV of components; record: CSV of a measured elevation record")
     regular: RegularWave = S(RegularWave, "one regular component (paper eqs. 20-29)")
-    ramp_time: float = P(5.0, 0.0, 600.0, "amplitude start-up ramp", "s")
+    spectrum: SpectrumConfig = S(SpectrumConfig, "JONSWAP / Pierson-Moskowitz sea")
+    table: str = P("", doc="CSV with amplitude_m, period_s|frequency_hz, phase_deg, "
+                   "direction_deg (for sea: table)")
+    record: str = P("", doc="CSV with time_s, elevation_m at the world origin (sea: record)")
+    record_direction_deg: float = P(0.0, -360.0, 360.0,
+                                    "travel direction of the recorded sea", "deg")
+    record_components: int = P(400, 1, 100000, "largest harmonics of the record kept")
+    ramp_time: float = P(10.0, 0.0, 600.0, "amplitude start-up ramp (1 - cos), so a run "
+                         "does not begin with a jolt", "s")
+
+
+@dataclasses.dataclass
+class WindConfig:
+    speed: float = P(0.0, 0.0, 60.0, "mean wind speed", "m/s")
+    direction_deg: float = P(0.0, -360.0, 360.0,
+                             "direction the wind blows towards, from +x_W towards +y_W",
+                             "deg")
+    drag_coefficient: float = P(1.0, 0.0, 5.0,
+                                "C_D of the module's dry faces (windward faces only: a "
+                                "bluff box ~1.0 on its projected area)")
+    air_density: float = P(1.225, 0.5, 2.0, "air density", "kg/m^3")
 
 
 @dataclasses.dataclass
@@ -289,6 +332,7 @@ class Scenario:
     contact: ContactConfig = S(ContactConfig)
     effects: Effects = S(Effects)
     waves: WavesConfig = S(WavesConfig)
+    wind: WindConfig = S(WindConfig)
     initial: InitialConfig = S(InitialConfig)
     simulation: SimulationConfig = S(SimulationConfig)
     output: OutputConfig = S(OutputConfig)

@@ -28,6 +28,8 @@ import math
 
 import numpy as np
 
+from drake_launch.waves.kernels import surface_kinematics, water_velocity
+
 
 def wave_number(omega: np.ndarray, depth: float, g: float) -> np.ndarray:
     """Wave numbers k [rad/m] solving ω² = g k tanh(k h) (h = inf: k = ω²/g, eq. 24).
@@ -90,9 +92,7 @@ class WaveField:
         self.k = wave_number(self.omega, self.depth, self.g)
         self.kx = self.k * np.cos(self.direction)
         self.ky = self.k * np.sin(self.direction)
-        self.deep = (not math.isfinite(self.depth)) | np.zeros(n, bool)
-        if math.isfinite(self.depth):
-            self.deep = self.k * self.depth > 20.0  # tanh(20) = 1 - 8e-18
+        self._still = n == 0 or not np.any(self.amplitude)
 
     @staticmethod
     def still(rho: float = 1025.0, g: float = 9.81, depth: float = math.inf) -> WaveField:
@@ -101,7 +101,7 @@ class WaveField:
 
     @property
     def is_still(self) -> bool:
-        return self.amplitude.size == 0 or not np.any(self.amplitude)
+        return self._still
 
     def ramp_factor(self, t: float) -> float:
         """Start-up factor on all amplitudes: ½(1 − cos(π t/T)) for t < T, else 1."""
@@ -111,74 +111,49 @@ class WaveField:
             return 0.0
         return 0.5 * (1.0 - math.cos(math.pi * t / self.ramp_time))
 
-    # -- kinematics ---------------------------------------------------------------------
-    def _phase(self, p: np.ndarray, t: float) -> np.ndarray:
-        """(N, n) phases θ_i at points p (N, ≥2)."""
-        return np.outer(p[:, 0], self.kx) + np.outer(p[:, 1], self.ky) + (
-            self.phase - self.omega * t
-        )
+    # -- kinematics (compiled: waves/kernels.py) --------------------------------------
+    def _args(self, t: float):
+        a = self.amplitude * self.ramp_factor(t)
+        h = self.depth if math.isfinite(self.depth) else -1.0  # kernels: h <= 0 is deep
+        return a, self.omega, self.k, self.kx, self.ky, self.phase, float(t), h
+
+    def surface(self, p_W: np.ndarray, t: float):
+        """(ζ, ∂ζ/∂t, ∂ζ/∂x, ∂ζ/∂y, c, u) at points p_W (N, 3): elevation [m], its rates,
+        the pressure correction c = p_dyn − ρ g ζ [Pa] (the total pressure below the
+        surface is ρ g (ζ − z) + c; c = 0 on and above it) and the water velocity u (N, 3)
+        [m/s] (surface values above the surface)."""
+        P = np.ascontiguousarray(np.atleast_2d(p_W), dtype=float)
+        N = P.shape[0]
+        if self.is_still:
+            z = np.zeros(N)
+            return z, z.copy(), z.copy(), z.copy(), z.copy(), np.zeros((N, 3))
+        return surface_kinematics(P, *self._args(t), self.rho * self.g)
 
     def elevation(self, p_W: np.ndarray, t: float) -> np.ndarray:
         """ζ at the horizontal positions of points p_W (N, ≥2) [m]."""
-        p_W = np.atleast_2d(p_W)
+        P = np.atleast_2d(p_W)
+        if P.shape[1] == 2:
+            P = np.column_stack([P, np.zeros(len(P))])
+        return self.surface(P, t)[0]
+
+    def velocity(self, p_W: np.ndarray, t: float) -> np.ndarray:
+        """Water velocity (N, 3) [m/s] at points p_W (N, 3), Wheeler-stretched."""
+        P = np.ascontiguousarray(np.atleast_2d(p_W), dtype=float)
         if self.is_still:
-            return np.zeros(p_W.shape[0])
-        a = self.amplitude * self.ramp_factor(t)
-        return np.cos(self._phase(p_W, t)) @ a
-
-    def _stretched(self, z: np.ndarray, zeta: np.ndarray) -> np.ndarray:
-        if math.isfinite(self.depth):
-            return self.depth * (z - zeta) / (self.depth + zeta)
-        return z - zeta
-
-    def _profiles(self, zs: np.ndarray):
-        """(N, n) vertical profiles F_c, F_s, F_p at stretched depth zs (N,)."""
-        k = self.k
-        if not math.isfinite(self.depth):
-            e = np.exp(np.minimum(np.outer(zs, k), 0.0))
-            return e, e, e
-        h = self.depth
-        kz = np.outer(zs, k)
-        # Deep components use the exponential form to avoid overflow of cosh/sinh.
-        e = np.exp(np.minimum(kz, 0.0))
-        kh = np.minimum(k * h, 20.0)
-        arg = np.clip(np.outer(zs + h, k), 0.0, 40.0)
-        fc = np.where(self.deep, e, np.cosh(arg) / np.sinh(np.maximum(kh, 1e-12)))
-        fs = np.where(self.deep, e, np.sinh(arg) / np.sinh(np.maximum(kh, 1e-12)))
-        fp = np.where(self.deep, e, np.cosh(arg) / np.cosh(kh))
-        return fc, fs, fp
+            return np.zeros((P.shape[0], 3))
+        return water_velocity(P, *self._args(t))
 
     def kinematics(self, p_W: np.ndarray, t: float, want_velocity: bool = True):
-        """Elevation above, dynamic pressure at, and velocity of the water at points.
+        """(ζ (N,), p_dyn (N,) [Pa], u (N, 3) [m/s] or None) at points p_W (N, 3).
 
-        Args:
-            p_W: (N, 3) points in W [m].
-            t: time [s].
-            want_velocity: skip the velocity when False.
-
-        Returns:
-            (zeta (N,), p_dyn (N,) [Pa], u_W (N, 3) [m/s] or None). Points above the local
-            surface get the surface values (they are dry; callers mask them).
+        p_dyn is the Froude–Krylov pressure (eq. 29) at the stretched depth; points above
+        the local surface get the surface values.
         """
-        p_W = np.atleast_2d(p_W)
-        N = p_W.shape[0]
-        if self.is_still:
-            return np.zeros(N), np.zeros(N), (np.zeros((N, 3)) if want_velocity else None)
-        a = self.amplitude * self.ramp_factor(t)
-        th = self._phase(p_W, t)
-        c, s = np.cos(th), np.sin(th)
-        zeta = c @ a
-        zs = np.minimum(self._stretched(p_W[:, 2], zeta), 0.0)
-        fc, fs, fp = self._profiles(zs)
-        p_dyn = self.rho * self.g * ((fp * c) @ a)
-        u = None
-        if want_velocity:
-            aw = a * self.omega
-            uh = (fc * c) * aw
-            u = np.stack(
-                [uh @ np.cos(self.direction), uh @ np.sin(self.direction), (fs * s) @ aw], axis=1
-            )
-        return zeta, p_dyn, u
+        P = np.ascontiguousarray(np.atleast_2d(p_W), dtype=float)
+        zeta, _, _, _, c, u = self.surface(P, t)
+        above = P[:, 2] >= zeta
+        p_dyn = np.where(above, self.rho * self.g * zeta, c + self.rho * self.g * zeta)
+        return zeta, p_dyn, (u if want_velocity else None)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -193,6 +168,12 @@ class WaveSnapshot:
 
     def kinematics(self, p_W: np.ndarray, want_velocity: bool = True):
         return self.field.kinematics(p_W, self.t, want_velocity)
+
+    def surface(self, p_W: np.ndarray):
+        return self.field.surface(p_W, self.t)
+
+    def velocity(self, p_W: np.ndarray):
+        return self.field.velocity(p_W, self.t)
 
     @property
     def is_still(self) -> bool:

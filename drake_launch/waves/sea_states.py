@@ -1,0 +1,155 @@
+"""Sea states as sums of regular components (paper eq. 30): regular waves, JONSWAP and
+Pierson–Moskowitz spectra with optional cos-2s spreading, an imported table of
+components, or a measured elevation record.
+
+Spectral shapes and the directional spreading come from `wavespectra` (maintained, used
+as a library: `construct.frequency.jonswap` / `pierson_moskowitz`, scaled to 4 √m0 = Hs,
+and `construct.direction.cartwright`). The discretisation is ours:
+
+- frequencies: n equal bins over [f_lo, f_hi] = [lo · f_p, hi · f_p]; each component sits
+  at a random frequency inside its bin (seeded), so the record does not repeat after
+  1/Δf; amplitude a = √(2 S(f) Δf) (with spreading √(2 S(f) G(θ) Δf Δθ));
+- phases: uniform on [0, 2π) from `numpy.random.default_rng(seed)`;
+- directions: with spreading, n_dir equal bins over β_m ± 90°.
+
+Same seed, same sea; another seed, the same amplitudes and frequencies bins with other
+phases and jitter.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from drake_launch.errors import ScenarioError
+
+
+def spectrum_density(kind: str, f: np.ndarray, hs: float, tp: float, gamma: float) -> np.ndarray:
+    """One-sided variance density S(f) [m²/Hz] at frequencies f [Hz], scaled so that
+    4 √m0 = Hs over the wide range 0.02 f_p … 20 f_p (wavespectra)."""
+    from wavespectra.construct import frequency
+
+    fp = 1.0 / tp
+    fine = np.linspace(0.02 * fp, 20.0 * fp, 20000)
+    if kind == "jonswap":
+        S = np.asarray(frequency.jonswap(fine, fp=fp, gamma=gamma, hs=hs))
+    elif kind == "pierson_moskowitz":
+        S = np.asarray(frequency.pierson_moskowitz(fine, fp=fp, hs=hs))
+    else:
+        raise ValueError(f"unknown spectrum '{kind}'")
+    return np.interp(f, fine, S, left=0.0, right=0.0)
+
+
+def spreading_weights(theta_deg: np.ndarray, mean_deg: float, s: float) -> np.ndarray:
+    """cos-2s spreading G(θ) [1/deg] at directions θ (Cartwright, via wavespectra);
+    the directional spread is σ = √(2/(s + 1)) rad."""
+    from wavespectra.construct import direction
+
+    dspr = math.degrees(math.sqrt(2.0 / (s + 1.0)))
+    G = np.asarray(direction.cartwright(theta_deg % 360.0, dm=mean_deg % 360.0, dspr=dspr))
+    return G
+
+
+def spectrum_components(kind, hs, tp, gamma, direction_deg, spreading_s, n_components,
+                        n_directions, lo, hi, seed):
+    """(a, ω, φ, β) of a discretised spectrum (module docstring)."""
+    rng = np.random.default_rng(seed)
+    n_dir = max(1, int(n_directions)) if spreading_s > 0 else 1
+    n_f = max(1, int(n_components) // n_dir)
+    fp = 1.0 / tp
+    edges = np.linspace(lo * fp, hi * fp, n_f + 1)
+    df = edges[1] - edges[0]
+    f = edges[:-1] + rng.uniform(0.0, 1.0, n_f) * df
+    S = spectrum_density(kind, f, hs, tp, gamma)
+    if n_dir == 1:
+        a = np.sqrt(2.0 * S * df)
+        beta = np.full(n_f, math.radians(direction_deg))
+        freq = f
+    else:
+        dth = 180.0 / n_dir
+        th = direction_deg - 90.0 + dth * (np.arange(n_dir) + 0.5)
+        G = spreading_weights(th, direction_deg, spreading_s)
+        G = G / (G.sum() * dth)  # normalised on the ±90° sector
+        a = np.sqrt(2.0 * np.outer(S, G) * df * dth).ravel()
+        freq = np.repeat(f, n_dir)
+        beta = np.radians(np.tile(th, n_f))
+    phase = rng.uniform(0.0, 2 * math.pi, a.size)
+    return a, 2 * math.pi * freq, phase, beta
+
+
+def _read_rows(path: Path, key: str):
+    p = Path(path)
+    if not p.is_file():
+        raise ScenarioError(str(p), key, "file not found")
+    with open(p, newline="") as f:
+        lines = [ln for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
+    reader = csv.DictReader(lines)
+    return p, list(reader), reader.fieldnames or []
+
+
+def table_components(path, key="waves.table"):
+    """Components from a CSV table with columns `amplitude_m`, `period_s` or
+    `frequency_hz`, `phase_deg` and `direction_deg` (travel direction in W, CONVENTIONS.md;
+    phase φ of ζ = a cos(k·x − ωt + φ))."""
+    p, rows, cols = _read_rows(path, key)
+    need = {"amplitude_m", "phase_deg", "direction_deg"}
+    if not need <= set(cols) or not ({"period_s", "frequency_hz"} & set(cols)):
+        raise ScenarioError(str(p), key, "a component table needs the columns amplitude_m, "
+                            "period_s (or frequency_hz), phase_deg, direction_deg; found "
+                            + ", ".join(cols))
+    try:
+        a = np.array([float(r["amplitude_m"]) for r in rows])
+        if "period_s" in cols:
+            w = np.array([2 * math.pi / float(r["period_s"]) for r in rows])
+        else:
+            w = np.array([2 * math.pi * float(r["frequency_hz"]) for r in rows])
+        ph = np.radians([float(r["phase_deg"]) for r in rows])
+        be = np.radians([float(r["direction_deg"]) for r in rows])
+    except (ValueError, ZeroDivisionError) as exc:
+        raise ScenarioError(str(p), key, f"unreadable number in the table: {exc}") from None
+    if a.size == 0 or np.any(a < 0) or np.any(w <= 0):
+        raise ScenarioError(str(p), key, "amplitudes must be >= 0 and periods > 0, at least "
+                            "one row")
+    return a, w, ph, be
+
+
+def record_components(path, direction_deg: float, max_components: int, key="waves.record"):
+    """Components reproducing a measured elevation record ζ(t) at the world origin
+    (CSV columns `time_s`, `elevation_m`, uniformly sampled): its discrete Fourier
+    transform, the mean removed, the largest `max_components` harmonics kept, all
+    travelling in `direction_deg`. At x = 0 the sum reproduces the record (periodically
+    extended) up to the dropped harmonics."""
+    p, rows, cols = _read_rows(path, key)
+    if not {"time_s", "elevation_m"} <= set(cols):
+        raise ScenarioError(str(p), key, "an elevation record needs the columns time_s, "
+                            "elevation_m; found " + ", ".join(cols))
+    t = np.array([float(r["time_s"]) for r in rows])
+    z = np.array([float(r["elevation_m"]) for r in rows])
+    if t.size < 8 or np.any(np.diff(t) <= 0):
+        raise ScenarioError(str(p), key, "time_s must increase, at least 8 samples")
+    dt = np.diff(t)
+    if np.ptp(dt) > 1e-6 * dt.mean():
+        raise ScenarioError(str(p), key, "the record must be uniformly sampled")
+    n = t.size
+    Z = np.fft.rfft(z - z.mean())
+    f = np.fft.rfftfreq(n, d=dt.mean())
+    amp = 2.0 * np.abs(Z) / n
+    if n % 2 == 0:
+        amp[-1] /= 2.0
+    amp[0] = 0.0
+    keep = np.argsort(amp)[::-1][:max_components]
+    keep = keep[amp[keep] > 0]
+    w = 2 * math.pi * f[keep]
+    # ζ(0, t) = Σ a cos(ω (t − t0) + arg Z) = Σ a cos(−ω t + φ) with φ = −(arg Z − ω t0)
+    phase = -(np.angle(Z[keep]) - w * t[0])
+    return amp[keep], w, phase, np.full(keep.size, math.radians(direction_deg))
+
+
+def regular_components(height, period, phase_shift, direction_deg):
+    """One component: eq. (22), ζ = a cos(k x − ω (t − t0)), a = H/2, φ = ω t0."""
+    w = 2 * math.pi / period
+    return (np.array([height / 2]), np.array([w]), np.array([w * phase_shift]),
+            np.array([math.radians(direction_deg)]))
