@@ -86,9 +86,11 @@ def test_missing_file_and_bad_yaml(tmp_path):
     assert "not valid YAML" in _error(tmp_path, "a: [1, 2\n")
 
 
-def test_effects_not_built_are_refused(tmp_path):
-    msg = _error(tmp_path, "effects:\n  wind: true\n")
-    assert "effects.wind" in msg and "not built" in msg
+def test_inconsistent_effects_are_refused(tmp_path):
+    msg = _error(tmp_path, "effects:\n  added_mass: false\n  slamming: true\n")
+    assert "effects.slamming" in msg and "added_mass" in msg
+    msg = _error(tmp_path, "effects:\n  waves: true\nwaves:\n  sea: table\n")
+    assert "waves.table" in msg
 
 
 def test_every_numeric_default_is_inside_its_own_range():
