@@ -24,6 +24,14 @@ of eq. (13) — [(I_yy + A55) − (I_zz + A66)] ω_y ω_z with the rigid part fr
 and the coupling terms the paper's simplified form leaves out. The rate of change of A is
 not here: its growth is the slamming force (`slamming.py`); its shrinking acts on nothing
 (paper: "only when the boat bumps into water").
+
+Prescribed motion (the ship in `ship.motion = rao`, or sailing at constant speed): the
+same solve with the ship's six accelerations known. They are the prescription's
+acceleration plus a critically damped correction towards its pose and velocity
+(ω_n = `ship.tracking_frequency`), so that integration error cannot make the ship drift
+off its path; the remaining accelerations solve (M + M_a)_rr v̇_r = rhs_r − (M + M_a)_rs
+v̇_s, and τ = M v̇ − τ_rigid then holds the ship on its path whatever the ramp and the
+module do to it.
 """
 
 from __future__ import annotations
@@ -78,12 +86,8 @@ def _shift_jacobian(J_Bo, R, p_BoQ_B):
 
 
 @njit(cache=True)
-def _solve_kernel(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale):
-    """Compiled core of `AddedMass.solve` over all hulls (module docstring).
-
-    J_Bo (nh, 6, nv), R (nh, 3, 3), p_BoBcm_B (nh, 3): each hull's body at its origin;
-    bias_acc (nh, 6): J̇v at Bcm in W; A (nh, 6, 6): A0 in body axes; scale (nh,): S/S0.
-    """
+def _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale):
+    """(M + M_a, rhs − β): the generalized inertia and right-hand side with added mass."""
     Ma = np.zeros_like(M)
     rhs = rhs.copy()
     for k in range(A.shape[0]):
@@ -106,7 +110,32 @@ def _solve_kernel(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale):
         beta[3:] += _cross(w, h[3:])
         Ma += JB.T @ Ak @ JB
         rhs -= JB.T @ beta
-    vdot = np.linalg.solve(M + Ma, rhs)
+    return M + Ma, rhs
+
+
+@njit(cache=True)
+def _solve_kernel(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale):
+    """Compiled core of `AddedMass.solve` over all hulls (module docstring).
+
+    J_Bo (nh, 6, nv), R (nh, 3, 3), p_BoBcm_B (nh, 3): each hull's body at its origin;
+    bias_acc (nh, 6): J̇v at Bcm in W; A (nh, 6, 6): A0 in body axes; scale (nh,): S/S0.
+    """
+    K, b = _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale)
+    return np.linalg.solve(K, b)
+
+
+@njit(cache=True)
+def _solve_prescribed(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale, s0, vdot_s):
+    """As `_solve_kernel`, with v̇[s0 : s0 + 6] = vdot_s imposed (module docstring)."""
+    K, b = _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A, scale)
+    n = M.shape[0]
+    rest = np.array([i for i in range(n) if i < s0 or i >= s0 + 6])
+    vdot = np.zeros(n)
+    vdot[s0:s0 + 6] = vdot_s
+    if rest.size:
+        Krr = np.ascontiguousarray(K[rest][:, rest])
+        Krs = np.ascontiguousarray(K[rest][:, s0:s0 + 6])
+        vdot[rest] = np.linalg.solve(Krr, b[rest] - Krs @ vdot_s)
     return vdot
 
 
@@ -124,10 +153,13 @@ class AddedMass(LeafSystem):
         added_mass: diag(A_k) of each hull in turn (6 per hull; [rot; trans], body axes).
     """
 
-    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int):
+    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int, prescribed=None):
+        """``prescribed``: None, or (floating body, motion with ``state(t) -> (X_WB, V, A)``,
+        ω_n) for a body whose motion is imposed."""
         super().__init__()
         self.plant = plant
         self.hulls = list(hulls)
+        self.prescribed = prescribed
         self._ctx = plant.CreateDefaultContext()
         nx, nv = plant.num_multibody_states(), plant.num_velocities()
         self.nv = nv
@@ -162,8 +194,22 @@ class AddedMass(LeafSystem):
         """A_k = A0_k S_k / S0_k of every hull."""
         return [h.A0 * (areas[h.area_index] / h.S0) for h in self.hulls]
 
-    def solve(self, x, forces, areas):
-        """(v̇, τ): accelerations with added mass and the generalized force that yields them."""
+    def prescribed_acceleration(self, t, ctx):
+        """(velocity slice, v̇) of the prescribed body at time t (module docstring)."""
+        body, motion, wn = self.prescribed
+        X_p, V_p, A_p = motion.state(t)
+        X = self.plant.EvalBodyPoseInWorld(ctx, body)
+        V = self.plant.EvalBodySpatialVelocityInWorld(ctx, body)
+        R_err = X_p.rotation().multiply(X.rotation().inverse())
+        aa = R_err.ToAngleAxis()
+        e = np.concatenate([aa.angle() * aa.axis(), X_p.translation() - X.translation()])
+        dV = V_p - np.concatenate([V.rotational(), V.translational()])
+        start = body.floating_velocities_start_in_v()
+        return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
+
+    def solve(self, x, forces, areas, t=0.0):
+        """(v̇, τ): accelerations with added mass (and the prescribed motion, if any) and
+        the generalized force that yields them."""
         plant, ctx = self.plant, self._ctx
         plant.SetPositionsAndVelocities(ctx, x)
         v = np.asarray(x[plant.num_positions():], float)
@@ -207,12 +253,18 @@ class AddedMass(LeafSystem):
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._frame(h.body_index), h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
-        vdot = _solve_kernel(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0, scale)
+        if self.prescribed is None:
+            vdot = _solve_kernel(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0, scale)
+        else:
+            ps, vdot_s = self.prescribed_acceleration(t, ctx)
+            vdot = _solve_prescribed(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0,
+                                     scale, ps.start, vdot_s)
         return vdot, M @ vdot - tau_rigid
 
     def CalcGeneralizedForce(self, context, output):
         x = self._state.Eval(context)
-        _, tau = self.solve(x, self._forces.Eval(context), self._areas.Eval(context))
+        _, tau = self.solve(x, self._forces.Eval(context), self._areas.Eval(context),
+                            context.get_time())
         output.SetFromVector(tau)
 
     def _calc_diag(self, context, output):
@@ -220,15 +272,23 @@ class AddedMass(LeafSystem):
         output.SetFromVector(np.concatenate([np.diag(a) for a in A]) if A else np.zeros(0))
 
     @staticmethod
-    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls):
+    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls, prescribed=None):
         """Wire the system: ``forces_port`` is the output carrying every other applied
-        spatial force (it feeds the plant too)."""
-        sys = builder.AddNamedSystem("added_mass", AddedMass(plant, hulls,
-                                                             len(wetted_surface.bodies)))
+        spatial force (it feeds the plant too); ``wetted_surface`` may be None when there
+        are no hulls (prescribed motion only)."""
+        n_areas = len(wetted_surface.bodies) if wetted_surface is not None else 1
+        sys = builder.AddNamedSystem("added_mass",
+                                     AddedMass(plant, hulls, n_areas, prescribed))
         builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
         builder.Connect(forces_port, sys.GetInputPort("applied_spatial_force"))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
-                        sys.GetInputPort("wetted_area"))
+        if wetted_surface is not None:
+            builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
+                            sys.GetInputPort("wetted_area"))
+        else:
+            from pydrake.systems.primitives import ConstantVectorSource
+
+            zero = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
+            builder.Connect(zero.get_output_port(), sys.GetInputPort("wetted_area"))
         builder.Connect(sys.GetOutputPort("generalized_force"),
                         plant.get_applied_generalized_force_input_port())
         return sys

@@ -139,6 +139,9 @@ def reference_poses(s, layout) -> dict:
     X_WR[2, 3] = s.ship.hinge_height
     out["ramp_structure"] = X_WR
     out["pontoon"] = X_WR @ layout.X_RP.GetAsMatrix4()
+    X_WS = np.eye(4)
+    X_WS[2, 3] = s.ship.hinge_height
+    out["ship"] = X_WS  # floating at rest (its default mass is this displacement)
     return out
 
 
@@ -149,10 +152,13 @@ def added_mass_hulls(s, layout, hydro_bodies):
 
     rho = s.environment.water_density
     poses = reference_poses(s, layout)
+    from drake_launch.plant.layout import ship_mass_properties
+
     com = {"module": np.asarray(s.module.center_of_mass, float), "pontoon": np.zeros(3),
-           "ramp_structure": np.asarray(layout.ramp_com_R, float)}
+           "ramp_structure": np.asarray(layout.ramp_com_R, float),
+           "ship": ship_mass_properties(s, layout)[1]}
     override = {"module": s.module.added_mass, "pontoon": s.pontoon.added_mass,
-                "ramp_structure": s.ramp.added_mass}
+                "ramp_structure": s.ramp.added_mass, "ship": []}
     hulls = []
     for k, hb in enumerate(hydro_bodies):
         ref = hull_reference(hb.hull, poses[hb.name])

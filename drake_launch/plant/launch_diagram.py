@@ -37,12 +37,15 @@ from drake_launch.hydro.added_mass import AddedMass
 from drake_launch.hydro.bodies import HydroBody
 from drake_launch.hydro.drag import PanelDrag
 from drake_launch.hydro.hydrostatics import Hydrostatics
+from drake_launch.hydro.linear_damping import LinearDamping
 from drake_launch.hydro.reference import added_mass_hulls
 from drake_launch.hydro.slamming import Slamming
 from drake_launch.hydro.wetted import WettedSurface
 from drake_launch.plant import sdf
 from drake_launch.plant.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
 from drake_launch.scenario.schema import Scenario
+from drake_launch.ship.motion import ShipMotion
+from drake_launch.ship.rao import read_rao_table
 from drake_launch.sim.recorder import LaunchRecorder
 from drake_launch.waves import sea_states
 from drake_launch.waves.field import WaveField
@@ -63,6 +66,7 @@ class LaunchDiagram:
     systems: dict  # name -> LeafSystem (waves, wetted_surface, hydrostatics, ...)
     model_path: Path
     wave_field: WaveField
+    ship_motion: object = None  # ShipMotion when the ship's motion is prescribed
 
     def body_index(self, name: str) -> int:
         return int(self.bodies[name].index())
@@ -76,20 +80,42 @@ class LaunchDiagram:
         self.set_initial_state(context)
         return context
 
+    def initial_ship(self):
+        """(X_WS, V_WS [ω; v]) of the ship at t = 0: on its prescribed path, or at rest."""
+        if self.ship_motion is not None:
+            X, V, _ = self.ship_motion.state(0.0)
+            return X, V
+        return X_WS_at_rest(self.scenario), np.zeros(6)
+
     def set_initial_state(self, root_context):
         s = self.scenario
         pc = self.plant.GetMyMutableContextFromRoot(root_context)
+        ship = self.bodies["ship"]
+        X_WS, V_WS = self.initial_ship()
+        if ship.is_floating_base_body():
+            self.plant.SetFreeBodyPose(pc, ship, X_WS)
+            self.plant.SetFreeBodySpatialVelocity(pc, ship, SpatialVelocity(V_WS))
         if self.hinge is not None:
             self.hinge.set_angle(pc, math.radians(s.initial.ramp_angle_deg))
             self.hinge.set_angular_rate(pc, s.initial.ramp_angular_velocity)
         if "module" not in self.bodies:
             return
         module = self.bodies["module"]
-        self.plant.SetFreeBodyPose(pc, module, initial_module_pose(s, self.layout))
+        X_WM = initial_module_pose(s, self.layout, X_WS)
+        self.plant.SetFreeBodyPose(pc, module, X_WM)
         mi = s.initial.module
+        # Resting on the ship or the ramp, the module starts with their motion: the
+        # velocity of the carrying body's point at the module's origin.
+        carrier = self.bodies["ramp"] if mi.placement == "on_ramp" else ship
+        V_c = self.plant.EvalBodySpatialVelocityInWorld(pc, carrier)
+        X_c = self.plant.EvalBodyPoseInWorld(pc, carrier)
+        w_c = V_c.rotational()
+        v_carry = V_c.translational() + np.cross(w_c, X_WM.translation() - X_c.translation())
+        if mi.placement == "pose":
+            w_c, v_carry = np.zeros(3), np.zeros(3)
         self.plant.SetFreeBodySpatialVelocity(
-            pc, module, SpatialVelocity(np.asarray(mi.angular_velocity, float),
-                                        np.asarray(mi.velocity, float)))
+            pc, module, SpatialVelocity(w_c + np.asarray(mi.angular_velocity, float),
+                                        v_carry + np.asarray(mi.velocity, float)))
 
     def ramp_angle(self, plant_context) -> float:
         """θ [rad] of the ramp relative to the ship (CONVENTIONS.md)."""
@@ -179,7 +205,8 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
     (instance,) = parser.AddModels(str(model_dir / sdf.MODEL_FILE))
     names = ("ship", "ramp", "pontoon") + (("module",) if s.module.present else ())
     bodies = {n: plant.GetBodyByName(n, instance) for n in names}
-    if s.ship.motion == "fixed":
+    ship_held = s.ship.motion == "fixed" and s.ship.forward_speed == 0.0
+    if ship_held:
         plant.WeldFrames(plant.world_frame(), bodies["ship"].body_frame(), X_WS_at_rest(s))
     hinge = None
     if s.ramp.lock_angle_deg is None:
@@ -191,6 +218,11 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
 
     idx = {n: int(b.index()) for n, b in bodies.items()}
     field = wave_field_for(s)
+    ship_motion = None
+    if not ship_held and s.ship.motion in ("fixed", "rao"):
+        rao = read_rao_table(s.ship.rao_table) if s.ship.motion == "rao" else None
+        ship_motion = ShipMotion(field, rao, s.ship.rao_origin, X_WS_at_rest(s),
+                                 s.ship.forward_speed)
     systems = {}
     forces = []
     systems["waves"] = Waves.AddToBuilder(builder, field)
@@ -200,6 +232,11 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
             HydroBody("module", idx["module"], layout.module_hull, 1.0,
                       s.module.friction_drag_coefficient, s.module.pressure_drag_coefficient),
         ] if s.module.present else []
+        if s.ship.motion == "free":
+            # Same drag coefficients as the module's: a blunt hull of the same make.
+            hydro_bodies.append(HydroBody("ship", idx["ship"], layout.ship_hull, 1.0,
+                                          s.module.friction_drag_coefficient,
+                                          s.module.pressure_drag_coefficient))
         hydro_bodies += [
             HydroBody("pontoon", idx["pontoon"], layout.pontoon_hull, 1.0,
                       s.pontoon.friction_drag_coefficient,
@@ -239,6 +276,12 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         systems["slamming"] = Slamming.AddToBuilder(
             builder, plant, systems["waves"], systems["wetted_surface"], am_hulls)
         forces.append(systems["slamming"])
+    if s.ship.motion == "free":
+        d = s.ship.linear_damping
+        systems["ship_damping"] = LinearDamping.AddToBuilder(
+            builder, plant, bodies["ship"], (d[0], d[1], d[2]), (d[3], d[4], d[5]),
+            name="ship_damping")
+        forces.append(systems["ship_damping"])
     for make in extra_forces:
         extra = make(builder, plant, bodies)
         systems[extra.get_name()] = extra
@@ -250,9 +293,14 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
             builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
         builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
         systems["force_multiplexer"] = mux
-        if s.effects.added_mass and am_hulls:
+        prescribed = None
+        if ship_motion is not None:
+            prescribed = (bodies["ship"], ship_motion, s.ship.tracking_frequency)
+        hulls = am_hulls if s.effects.added_mass else []
+        if hulls or prescribed is not None:
             systems["added_mass"] = AddedMass.AddToBuilder(
-                builder, plant, mux.get_output_port(), systems["wetted_surface"], am_hulls)
+                builder, plant, mux.get_output_port(), systems.get("wetted_surface"), hulls,
+                prescribed)
     diagnostics = {}
     if "node_contact" in systems:
         diagnostics["contact_summary"] = systems["node_contact"].GetOutputPort("contact_summary")
@@ -282,5 +330,5 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
     return LaunchDiagram(
         scenario=s, layout=layout, diagram=diagram, plant=plant, scene_graph=scene_graph,
         bodies=bodies, hinge=hinge, systems=systems, model_path=model_dir / sdf.MODEL_FILE,
-        wave_field=field,
+        wave_field=field, ship_motion=ship_motion,
     )

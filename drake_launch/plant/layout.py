@@ -50,9 +50,9 @@ def make_layout(s: Scenario) -> Layout:
                          [p.length / 2, p.breadth / 2, p.height / 2], p.panel_size)
     ramp_structure = make_box_hull("ramp_structure", [0, -r.breadth / 2, -r.structure_depth],
                                    [r.length, r.breadth / 2, 0.0], r.panel_size)
-    ship_hull = make_box_hull("ship", [-sh.stern_length, -sh.beam / 2,
-                                       -(sh.hinge_height + sh.draught)],
-                              [0.0, sh.beam / 2, 0.0], max(sh.beam, sh.stern_length) / 4)
+    ship_hull = _hull(sh.hull_mesh, "ship", [-sh.stern_length, -sh.beam / 2,
+                                             -(sh.hinge_height + sh.draught)],
+                      [0.0, sh.beam / 2, 0.0], max(sh.beam, sh.stern_length) / 8)
     # Pontoon under the last ramp segment, its top against the structure's underside.
     x_p = r.length - p.end_offset - p.length / 2
     pb = pontoon_hull.bounds_B
@@ -93,6 +93,20 @@ def make_layout(s: Scenario) -> Layout:
     )
 
 
+def ship_mass_properties(s: Scenario, layout: Layout):
+    """(mass [kg], centre of mass in S [m]): the scenario's mass, or the displacement of
+    the hull at rest (so that it floats at the hinge height), with the centre of mass at
+    the hull's centroid (a box: mid-depth)."""
+    from drake_launch.hydro.reference import still_water_wrench
+
+    com = np.array(layout.ship_hull.to_trimesh().center_mass)
+    if s.ship.mass is not None:
+        return float(s.ship.mass), com
+    rho = s.environment.water_density
+    f, _, _ = still_water_wrench(layout.ship_hull, X_WS_at_rest(s).GetAsMatrix4(), rho, 1.0)
+    return max(float(f[2]), 1.0), com
+
+
 def X_WS_at_rest(s: Scenario) -> RigidTransform:
     """The ship frame at rest: on the hinge axis, hinge_height above still water."""
     return RigidTransform([0.0, 0.0, s.ship.hinge_height])
@@ -105,10 +119,11 @@ def static_penetration(s: Scenario, layout: Layout, cos_angle: float) -> float:
     return min(load, s.contact.max_force) / s.contact.stiffness
 
 
-def initial_module_pose(s: Scenario, layout: Layout) -> RigidTransform:
-    """X_WM at t = 0 for the scenario's placement (resting nodes pre-compressed)."""
+def initial_module_pose(s: Scenario, layout: Layout, X_WS: RigidTransform | None = None):
+    """X_WM at t = 0 for the scenario's placement (resting nodes pre-compressed), with the
+    ship frame at X_WS (default: at rest)."""
     mi = s.initial.module
-    X_WS = X_WS_at_rest(s)
+    X_WS = X_WS if X_WS is not None else X_WS_at_rest(s)
     if mi.placement == "pose":
         rpy = RollPitchYaw(np.radians(mi.rpy_deg))
         return RigidTransform(rpy, np.asarray(mi.position, float))

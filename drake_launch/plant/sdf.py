@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_launch.plant.layout import Layout
+from drake_launch.plant.layout import Layout, ship_mass_properties
 from drake_launch.scenario.schema import Scenario
 
 PACKAGE = "drake_launch_models"
@@ -82,10 +82,9 @@ def render_sdf(s: Scenario, layout: Layout) -> str:
     h = sh.hinge_height
     lo, hi = math.radians(r.min_angle_deg), math.radians(r.max_angle_deg)
     X_RP = layout.X_RP.translation()
-    mass_ship = sh.mass
+    mass_ship, ship_com = ship_mass_properties(s, layout)
     k = np.asarray(sh.radii_of_gyration, float)
     ship_I = mass_ship * k**2
-    ship_com = [-sh.stern_length / 2, 0.0, -(h + sh.draught) / 2]
     module = ""
     if m.present:
         module = f"""    <link name="module">

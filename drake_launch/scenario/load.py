@@ -151,6 +151,12 @@ def check_consistency(s: Scenario, source: str = ""):
         raise ScenarioError(source, "effects.slamming",
                             "slamming is the growth of the added mass: it needs "
                             "effects.added_mass = true")
+    if s.ship.motion == "rao" and not s.ship.rao_table:
+        raise ScenarioError(source, "ship.rao_table", "ship.motion = rao needs an RAO table")
+    if s.ship.motion == "free" and s.ship.forward_speed > 0:
+        raise ScenarioError(source, "ship.forward_speed",
+                            "a free-floating ship has no propulsion here: forward_speed must "
+                            "be 0 with ship.motion = free")
     if s.effects.waves and s.waves.sea in ("table", "record"):
         key = f"waves.{s.waves.sea}"
         if not getattr(s.waves, s.waves.sea):
@@ -207,8 +213,9 @@ def scenario_from_data(data: dict, source: str = "<data>", base_dir: Path | None
         p = Path(value).expanduser()
         return str(p if p.is_absolute() else (base / p).resolve())
 
-    for section in (scenario.module, scenario.pontoon):
+    for section in (scenario.module, scenario.pontoon, scenario.ship):
         section.hull_mesh = resolve(section.hull_mesh)
+    scenario.ship.rao_table = resolve(scenario.ship.rao_table)
     scenario.waves.table = resolve(scenario.waves.table)
     scenario.waves.record = resolve(scenario.waves.record)
     return scenario

@@ -152,20 +152,41 @@ class RampConfig:
 
 @dataclasses.dataclass
 class ShipConfig:
-    motion: str = P("fixed", doc="fixed (this release; issue 4 adds rao and free)",
-                    choices=("fixed",))
-    hinge_height: float = P(7.0, -5.0, 40.0, "paper, scenario 1: H_RF", "m")
+    motion: str = P("fixed", choices=("fixed", "rao", "free"),
+                    doc="fixed: held (moving at forward_speed if > 0); rao: prescribed by "
+                    "rao_table in the scenario's waves; free: floating on its hull with "
+                    "the panel forces and linear_damping")
+    hinge_height: float = P(7.0, -5.0, 40.0, "paper, scenario 1: H_RF (ship at rest)", "m")
+    forward_speed: float = P(0.0, 0.0, 15.0, "speed ahead (towards -x_W): the module "
+                             "leaves astern (fixed and rao motion only)", "m/s")
+    rao_table: str = P("", doc="CSV of displacement RAOs, OrcaFlex/AVEVA layout (see "
+                       "drake_launch/ship/rao.py for columns, units, phase convention)")
+    rao_origin: list[float] = P(
+        [-75.0, 0.0, -3.0], doc="RAO origin in the ship frame S; the default is the centre "
+        "of gravity of scenarios/rao/box_ship_150m.csv's ship (75 m forward of the "
+        "transom, 10 m above a keel 13 m below the hinge)", unit="m", length=3)
+    tracking_frequency: float = P(10.0, 0.1, 1000.0,
+                                  "omega_n of the critically damped correction that keeps "
+                                  "the integrated ship on its prescribed path", "rad/s",
+                                  lo_open=True)
     stern_length: float = P(30.0, 1.0, 400.0,
-                            "length of the modelled stern block (deck contact and drawing)",
-                            "m")
+                            "length of the modelled hull forward of the transom (deck "
+                            "contact, drawing, and the hull when motion = free)", "m")
     beam: float = P(25.0, 1.0, 80.0, "ship's beam (drawing and deck extent)", "m")
-    draught: float = P(6.0, 0.1, 30.0, "keel depth below still water (drawing)", "m")
-    mass: float = P(5.0e6, 1.0, 1e10, "ship mass (used once the ship moves, issue 4)", "kg",
-                    lo_open=True)
+    draught: float = P(6.0, 0.1, 30.0, "keel depth below still water at rest", "m")
+    hull_mesh: str = P("", doc="STL/OBJ hull in S for motion = free; empty = box of "
+                       "stern_length x beam x (hinge_height + draught)")
+    mass: float | None = P(None, 1.0, 1e10,
+                           "ship mass; null = the displacement of the hull at `draught` "
+                           "(floats at hinge_height)", "kg", lo_open=True)
     radii_of_gyration: list[float] = P(
         [10.0, 40.0, 40.0], 0.0, 500.0,
-        "k_xx, k_yy, k_zz [m]: ~0.4 B and ~0.25 L of a 160 m ferry", "m", length=3,
-        lo_open=True)
+        "k_xx, k_yy, k_zz about the centre of mass: ~0.4 B and ~0.25 L of a 160 m ferry", "m",
+        length=3, lo_open=True)
+    linear_damping: list[float] = P(
+        [1e5, 1e5, 5e6, 1e8, 1e9, 1e9], 0.0, 1e13,
+        "motion = free: linear damping (surge, sway, heave [N s/m], roll, pitch, yaw "
+        "[N m s/rad]) for the wave radiation the panel model lacks", length=6)
 
 
 @dataclasses.dataclass

@@ -1,0 +1,121 @@
+"""The RAO-prescribed ship: the hinge follows the table's amplitude and phase in a
+single-component sea (at the encounter frequency when sailing), and the ramp and module
+do not push it off its path."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from drake_launch.errors import ScenarioError
+from drake_launch.plant.launch_diagram import make_launch_diagram
+from drake_launch.ship.rao import read_rao_table
+from drake_launch.sim.run import run_launch
+from tests.conftest import make_scenario
+
+# A made-up table: 2 directions x 2 periods, vessel axes (x forward, y port, z up).
+ROWS = {  # (direction, period): {dof: (amp, phase_deg)}
+    (0, 8): dict(surge=(0.3, 80), sway=(0, 0), heave=(0.7, 10), roll=(0, 0), pitch=(1.0, 95),
+                 yaw=(0, 0)),
+    (0, 10): dict(surge=(0.5, 85), sway=(0, 0), heave=(0.9, 5), roll=(0, 0), pitch=(0.8, 92),
+                  yaw=(0, 0)),
+    (180, 8): dict(surge=(0.4, -80), sway=(0, 0), heave=(0.6, 20), roll=(0, 0),
+                   pitch=(1.2, -100), yaw=(0, 0)),
+    (180, 10): dict(surge=(0.6, -85), sway=(0, 0), heave=(0.8, 12), roll=(0, 0),
+                    pitch=(0.9, -96), yaw=(0, 0)),
+}
+DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+
+def write_table(path):
+    head = "direction_deg,period_s," + ",".join(f"{d}_amp,{d}_phase_deg" for d in DOFS)
+    lines = ["# test table", head]
+    for (b, T), v in ROWS.items():
+        lines.append(f"{b},{T}," + ",".join(f"{v[d][0]},{v[d][1]}" for d in DOFS))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def expected(dof, direction, T):
+    """The table's complex RAO at period T between the 8 s and 10 s rows (linear)."""
+    w = (T - 8) / 2
+    h8 = ROWS[(direction, 8)][dof]
+    h10 = ROWS[(direction, 10)][dof]
+    H = [a * np.exp(-1j * math.radians(p)) for a, p in (h8, h10)]
+    return (1 - w) * H[0] + w * H[1]
+
+
+def fit(t, y, w):
+    """Amplitude and phase lag φ of y ≈ A cos(w t − φ) + c (least squares)."""
+    M = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
+    c, s, _ = np.linalg.lstsq(M, y, rcond=None)[0]
+    return math.hypot(c, s), math.atan2(s, c)
+
+
+def rao_scenario(table, *extra):
+    return make_scenario(
+        "ship.motion=rao", f"ship.rao_table={table}", "ship.rao_origin=[0, 0, 0]",
+        "effects.waves=true", "waves.sea=regular", "waves.regular.height=2.0",
+        "waves.regular.period=9.0", "waves.regular.direction_deg=0", "waves.ramp_time=0",
+        "simulation.duration=30", "simulation.sample_rate=20", *extra)
+
+
+@pytest.mark.parametrize("speed,T", [(0.0, 9.0), (1.0, 9.5)])
+def test_hinge_follows_the_table_in_head_seas(tmp_path, speed, T):
+    table = write_table(tmp_path / "rao.csv")
+    # Waves running aft along +x_W meet the ship head on: relative direction 180. At
+    # 1 m/s the 9.5 s wave is met every 8.9 s, inside the table's 8–10 s.
+    s = rao_scenario(table, f"ship.forward_speed={speed}", f"waves.regular.period={T}")
+    ld = make_launch_diagram(s)
+    r = run_launch(launch=ld)
+    a = 1.0
+    w = 2 * math.pi / T
+    k = w**2 / s.environment.gravity
+    we = w + speed * k  # encounter frequency: ω − k·U with U = −speed x̂, k along +x
+    Te = 2 * math.pi / we
+    X = r.poses["ship"]
+    t = r.time
+    # Wave crest phase at the moving origin: ζ = a cos(we t − ψ), ψ = k x0 + φ = 0.
+    heave = X[:, 2, 3] - s.ship.hinge_height
+    surge_S = X[:, 0, 3] + speed * t  # minus the steady advance
+    pitch_S = np.arctan2(X[:, 0, 2], X[:, 0, 0])  # rotation about +y_S
+    for y, dof, sign in ((heave, "heave", 1.0), (surge_S, "surge", -1.0),
+                         (pitch_S, "pitch", -1.0)):
+        H = sign * expected(dof, 180, Te) * (math.pi / 180 if dof == "pitch" else 1.0)
+        amp, lag = fit(t, y, we)
+        assert amp == pytest.approx(a * abs(H), rel=0.01), dof
+        # Phase lag behind the crest, to 1 degree.
+        d = (lag - (-np.angle(H))) % (2 * math.pi)
+        assert min(d, 2 * math.pi - d) < math.radians(1.0), dof
+
+
+def test_ramp_and_module_do_not_push_the_prescribed_ship(tmp_path):
+    table = write_table(tmp_path / "rao.csv")
+    s = rao_scenario(table, "simulation.duration=8")
+    ld = make_launch_diagram(s)
+    r = run_launch(launch=ld)
+    motion = ld.ship_motion
+    err = max(np.linalg.norm(r.poses["ship"][i][:3, 3] - motion.state(t)[0].translation())
+              for i, t in enumerate(r.time))
+    # The module lands on the ramp and slides off: the ship stays on its path to 1 mm.
+    assert err < 1e-3
+    assert r.summary["water_entry_time"] is not None
+
+
+def test_table_errors_name_the_file(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("direction_deg,period_s,heave_amp\n0,8,1\n")
+    with pytest.raises(ScenarioError, match=r"bad\.csv.*lacks the columns"):
+        read_rao_table(bad)
+    with pytest.raises(ScenarioError, match="not found"):
+        read_rao_table(tmp_path / "none.csv")
+
+
+def test_symmetric_extension(tmp_path):
+    tab = read_rao_table(write_table(tmp_path / "rao.csv"))
+    # 0–180 only: 180–360 mirrored; here just 0 and 180, both on the symmetry plane.
+    h = tab([9.0], [180.0])[0]
+    np.testing.assert_allclose(h[2], expected("heave", 180, 9.0))
+    np.testing.assert_allclose(h[4], expected("pitch", 180, 9.0) * math.pi / 180)
