@@ -21,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from pydrake.math import RotationMatrix
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
@@ -33,6 +33,7 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_launch.contact.node_contact import NodeContact
 from drake_launch.contact.nodes import ContactLaw, ContactPair, NodeSet, Patch
 from drake_launch.contact.ramp_stop import RampStop
+from drake_launch.contact.release_hook import ReleaseHook
 from drake_launch.hydro.added_mass import AddedMass
 from drake_launch.hydro.bodies import HydroBody
 from drake_launch.hydro.drag import PanelDrag
@@ -48,6 +49,7 @@ from drake_launch.ship.motion import ShipMotion
 from drake_launch.ship.rao import read_rao_table
 from drake_launch.sim.recorder import LaunchRecorder
 from drake_launch.waves import sea_states
+from drake_launch.wind.system import Wind
 from drake_launch.waves.field import WaveField
 from drake_launch.waves.system import Waves
 
@@ -276,6 +278,29 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         systems["slamming"] = Slamming.AddToBuilder(
             builder, plant, systems["waves"], systems["wetted_surface"], am_hulls)
         forces.append(systems["slamming"])
+    if s.effects.wind and s.module.present and "wetted_surface" in systems:
+        systems["wind"] = Wind.AddToBuilder(builder, plant, systems["wetted_surface"], "module",
+                                            s.wind)
+        forces.append(systems["wind"])
+    mi = s.initial.module
+    if s.module.present and mi.release_time > 0.0 and mi.placement != "pose":
+        # Hook from the module's trailing-end keel point to where it sits at t = 0 on its
+        # carrier; 5 Hz, critically damped hold of the module's mass.
+        carrier = bodies["ramp"] if mi.placement == "on_ramp" else bodies["ship"]
+        p_MH = np.array([layout.module_x_range[0], 0.0, layout.module_bottom_z])
+        # The anchor is fixed on the carrier: relative poses at rest are those at t = 0.
+        X_WC = X_WS_at_rest(s)
+        if mi.placement == "on_ramp":
+            theta = s.ramp.lock_angle_deg if s.ramp.lock_angle_deg is not None \
+                else s.initial.ramp_angle_deg
+            X_WC = X_WC @ RigidTransform(RotationMatrix.MakeYRotation(math.radians(theta)),
+                                         np.zeros(3))
+        p_CA = X_WC.inverse().multiply(initial_module_pose(s, layout).multiply(p_MH))
+        wn = 2 * math.pi * 5.0
+        systems["release_hook"] = ReleaseHook.AddToBuilder(
+            builder, plant, bodies["module"], carrier, p_MH, p_CA, mi.release_time,
+            s.module.mass * wn * wn, 2 * s.module.mass * wn)
+        forces.append(systems["release_hook"])
     if s.ship.motion == "free":
         d = s.ship.linear_damping
         systems["ship_damping"] = LinearDamping.AddToBuilder(

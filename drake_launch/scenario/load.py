@@ -151,6 +151,9 @@ def check_consistency(s: Scenario, source: str = ""):
         raise ScenarioError(source, "effects.slamming",
                             "slamming is the growth of the added mass: it needs "
                             "effects.added_mass = true")
+    if s.effects.wind and not (s.effects.hydrostatics or s.effects.drag):
+        raise ScenarioError(source, "effects.wind", "wind acts on the dry faces found by the "
+                            "panel clipping: it needs effects.hydrostatics or effects.drag")
     if s.ship.motion == "rao" and not s.ship.rao_table:
         raise ScenarioError(source, "ship.rao_table", "ship.motion = rao needs an RAO table")
     if s.ship.motion == "free" and s.ship.forward_speed > 0:

@@ -308,6 +308,9 @@ class ModuleInitial:
     velocity: list[float] = P([0.0, 0.0, 0.0], -100.0, 100.0, "v_WMo in W", "m/s", length=3)
     angular_velocity: list[float] = P([0.0, 0.0, 0.0], -50.0, 50.0, "w_WM in W", "rad/s",
                                       length=3)
+    release_time: float = P(0.0, 0.0, 36000.0,
+                            "the hook holds the module (on_ramp / on_deck) until this time; "
+                            "0 = released at once. Rough seas: after waves.ramp_time", "s")
 
 
 @dataclasses.dataclass

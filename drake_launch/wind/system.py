@@ -1,0 +1,130 @@
+"""`Wind`: steady wind on the module's above-water (dry) surface.
+
+For each panel of the module's hull, its dry part (the panel less its wetted part, from
+`WettedSurface`) with outward normal n, area A_dry and centroid c_dry takes, when the air
+blows onto it (u · n < 0, u = V_wind − v_panel the air's velocity relative to the panel),
+
+    f = −½ ρ_air C_D (u · n)² A_dry n
+
+at c_dry; lee faces take nothing. For a box this is C_D · ½ ρ_air U² times the projected
+dry area, face by face. Mean wind only (no gusts); the speed is `wind.speed` at all heights.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.framework import LeafSystem
+
+from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+
+
+@njit(cache=True)
+def _wind_kernel(V_W, faces, f0, f1, area, S_W, n_W, wet_index, wet_area, wet_cent,
+                 p, w, v, wind, q):
+    """Wrench [m_Bo; f] of the wind on faces f0 … f1 − 1 of one body (module docstring);
+    q = ½ ρ_air C_D. wet_index/wet_area/wet_cent: the wetted panels (global face index)."""
+    nf = f1 - f0
+    A_wet = np.zeros(nf)
+    C_wet = np.zeros((nf, 3))
+    for r in range(wet_index.shape[0]):
+        f = wet_index[r]
+        if f0 <= f < f1:
+            A_wet[f - f0] = wet_area[r]
+            C_wet[f - f0] = wet_cent[r]
+    out = np.zeros(6)
+    for f in range(f0, f1):
+        A = area[f]
+        Ad = A - A_wet[f - f0]
+        if Ad <= 1e-12 * A:
+            continue
+        cx = (V_W[faces[f, 0], 0] + V_W[faces[f, 1], 0] + V_W[faces[f, 2], 0]) / 3.0
+        cy = (V_W[faces[f, 0], 1] + V_W[faces[f, 1], 1] + V_W[faces[f, 2], 1]) / 3.0
+        cz = (V_W[faces[f, 0], 2] + V_W[faces[f, 1], 2] + V_W[faces[f, 2], 2]) / 3.0
+        aw = A_wet[f - f0]
+        dx = (A * cx - aw * C_wet[f - f0, 0]) / Ad
+        dy = (A * cy - aw * C_wet[f - f0, 1]) / Ad
+        dz = (A * cz - aw * C_wet[f - f0, 2]) / Ad
+        rx, ry, rz = dx - p[0], dy - p[1], dz - p[2]
+        ux = wind[0] - (v[0] + w[1] * rz - w[2] * ry)
+        uy = wind[1] - (v[1] + w[2] * rx - w[0] * rz)
+        uz = wind[2] - (v[2] + w[0] * ry - w[1] * rx)
+        nx, ny, nz = n_W[f, 0], n_W[f, 1], n_W[f, 2]
+        un = ux * nx + uy * ny + uz * nz
+        if un >= 0.0:
+            continue
+        mag = q * un * un * Ad
+        fx, fy, fz = -mag * nx, -mag * ny, -mag * nz
+        out[0] += ry * fz - rz * fy
+        out[1] += rz * fx - rx * fz
+        out[2] += rx * fy - ry * fx
+        out[3] += fx
+        out[4] += fy
+        out[5] += fz
+    return out
+
+
+class Wind(LeafSystem):
+    """Wind drag on the dry faces of one hull (the module's).
+
+    Input ports:
+        wetted_surface: ``WettedState`` from `WettedSurface` (placed vertices, wet parts).
+        body_spatial_velocities: from the plant.
+
+    Output ports:
+        spatial_force: the wind's force and moment on the module (at Bo, in W).
+    """
+
+    def __init__(self, panel_set, hull_k: int, body_index: int, speed: float,
+                 direction_deg: float, drag_coefficient: float, air_density: float):
+        super().__init__()
+        self.panel_set = panel_set
+        faces = np.flatnonzero(panel_set.face_body == hull_k)
+        self.f0, self.f1 = int(faces.min()), int(faces.max()) + 1
+        self.k = hull_k
+        self.body_index = int(body_index)
+        b = math.radians(direction_deg)
+        self.wind = np.array([speed * math.cos(b), speed * math.sin(b), 0.0])
+        self.q = 0.5 * air_density * drag_coefficient
+        self._out = ForceList([self.body_index])
+        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
+        self._vels = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        declare_spatial_force_output(
+            self, self.CalcSpatialForce,
+            [self.input_port_ticket(self._wetted.get_index()),
+             self.input_port_ticket(self._vels.get_index())])
+
+    def wrench(self, ws, vels) -> np.ndarray:
+        """[m_Bo; f] of the wind on the hull, in W."""
+        ps = self.panel_set
+        V = vels[self.body_index]
+        R = ws.R[self.k]
+        S_W = ps.S_B @ R.T
+        n_W = ps.n_B @ R.T
+        P = ws.panels
+        return _wind_kernel(ws.V_W, ps.faces, self.f0, self.f1, ps.area, S_W, n_W,
+                            P.panel_index, P.wetted_area, P.wetted_centroid, ws.p[self.k],
+                            np.asarray(V.rotational(), float),
+                            np.asarray(V.translational(), float), self.wind, self.q)
+
+    def CalcSpatialForce(self, context, output):
+        W = self.wrench(self._wetted.Eval(context), self._vels.Eval(context))
+        output.set_value(self._out.make([(self.body_index, W[3:], W[:3])]))
+
+    @staticmethod
+    def AddToBuilder(builder, plant, wetted_surface, hull_name, cfg) -> Wind:
+        names = [b.name for b in wetted_surface.bodies]
+        k = names.index(hull_name)
+        sys = builder.AddNamedSystem("wind", Wind(
+            wetted_surface.panel_set, k, wetted_surface.bodies[k].body_index, cfg.speed,
+            cfg.direction_deg, cfg.drag_coefficient, cfg.air_density))
+        builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
+                        sys.GetInputPort("wetted_surface"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        sys.GetInputPort("body_spatial_velocities"))
+        return sys
