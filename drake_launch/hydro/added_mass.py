@@ -21,8 +21,11 @@ of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm 
 
 h = A V (Kirchhoff's equations of a body in ideal fluid). C_A holds the gyroscopic terms
 of eq. (13) — [(I_yy + A55) − (I_zz + A66)] ω_y ω_z with the rigid part from the plant —
-and the coupling terms the paper's simplified form leaves out. The rate of change of A is
-not here: its growth is the slamming force (`slamming.py`); its shrinking acts on nothing
+and the coupling terms the paper's simplified form leaves out. In waves the added mass
+acts on the acceleration relative to the water, A (V̇ − U̇_w), U̇_w the water's local
+acceleration at Bcm (translation only): with the Froude–Krylov pressure on the panels this
+is the long-wave diffraction force, so that a small body follows the surface. The rate of
+change of A is not here: its growth is the slamming force (`slamming.py`); its shrinking acts on nothing
 (paper: "only when the boat bumps into water").
 
 Prescribed motion (the ship in `ship.motion = rao`, or sailing at constant speed): the
@@ -44,6 +47,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable
 from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_launch.waves.field import WaveSnapshot
 
 
 @dataclasses.dataclass(frozen=True)
@@ -147,6 +152,7 @@ class AddedMass(LeafSystem):
         applied_spatial_force: every other spatial force on the plant (the same list the
             plant receives).
         wetted_area: wetted area of each hull [m²] (from `WettedSurface`).
+        wave_field: ``WaveSnapshot`` from `Waves` (the water's acceleration).
 
     Output ports:
         generalized_force: τ for the plant's `applied_generalized_force` input [nv].
@@ -167,8 +173,10 @@ class AddedMass(LeafSystem):
         self._forces = self.DeclareAbstractInputPort(
             "applied_spatial_force", AbstractValue.Make([ExternallyAppliedSpatialForce()]))
         self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
+        self._waves = self.DeclareAbstractInputPort(
+            "wave_field", AbstractValue.Make(WaveSnapshot.model()))
         prereq = {self.input_port_ticket(p.get_index())
-                  for p in (self._state, self._forces, self._areas)}
+                  for p in (self._state, self._forces, self._areas, self._waves)}
         self.DeclareVectorOutputPort("generalized_force", BasicVector(nv),
                                      self.CalcGeneralizedForce, prerequisites_of_calc=prereq)
         self.DeclareVectorOutputPort("added_mass", BasicVector(6 * len(self.hulls)),
@@ -207,7 +215,7 @@ class AddedMass(LeafSystem):
         start = body.floating_velocities_start_in_v()
         return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
 
-    def solve(self, x, forces, areas, t=0.0):
+    def solve(self, x, forces, areas, t=0.0, waves=None):
         """(v̇, τ): accelerations with added mass (and the prescribed motion, if any) and
         the generalized force that yields them."""
         plant, ctx = self.plant, self._ctx
@@ -253,6 +261,11 @@ class AddedMass(LeafSystem):
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._frame(h.body_index), h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
+            if waves is not None and not waves.is_still:
+                # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
+                p_cm = plant.EvalBodyPoseInWorld(ctx, self._body(h.body_index)).multiply(
+                    h.p_BoBcm_B)
+                bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
         if self.prescribed is None:
             vdot = _solve_kernel(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0, scale)
         else:
@@ -264,7 +277,7 @@ class AddedMass(LeafSystem):
     def CalcGeneralizedForce(self, context, output):
         x = self._state.Eval(context)
         _, tau = self.solve(x, self._forces.Eval(context), self._areas.Eval(context),
-                            context.get_time())
+                            context.get_time(), self._waves.Eval(context))
         output.SetFromVector(tau)
 
     def _calc_diag(self, context, output):
@@ -272,7 +285,8 @@ class AddedMass(LeafSystem):
         output.SetFromVector(np.concatenate([np.diag(a) for a in A]) if A else np.zeros(0))
 
     @staticmethod
-    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls, prescribed=None):
+    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls, prescribed=None,
+                     waves=None):
         """Wire the system: ``forces_port`` is the output carrying every other applied
         spatial force (it feeds the plant too); ``wetted_surface`` may be None when there
         are no hulls (prescribed motion only)."""
@@ -281,6 +295,7 @@ class AddedMass(LeafSystem):
                                      AddedMass(plant, hulls, n_areas, prescribed))
         builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
         builder.Connect(forces_port, sys.GetInputPort("applied_spatial_force"))
+        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
         if wetted_surface is not None:
             builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
                             sys.GetInputPort("wetted_area"))

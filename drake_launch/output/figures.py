@@ -24,9 +24,9 @@ def _outline_xz(vertices_B: np.ndarray, X_WB: np.ndarray) -> np.ndarray:
     return np.vstack([poly, poly[:1]])
 
 
-def outline_times(t: np.ndarray, interval: float) -> np.ndarray:
-    """Indices of the samples nearest to 0, interval, 2 interval, ..."""
-    targets = np.arange(0.0, t[-1] + 1e-9, interval)
+def outline_times(t: np.ndarray, interval: float, start: float = 0.0) -> np.ndarray:
+    """Indices of the samples nearest to start, start + interval, ..."""
+    targets = np.arange(min(start, t[-1]), t[-1] + 1e-9, interval)
     idx = np.searchsorted(t, targets)
     idx = np.clip(idx, 0, t.size - 1)
     return np.unique(idx)
@@ -55,19 +55,29 @@ def render_figures(result) -> dict[str, bytes]:
 
     # Fig. 6
     fig, ax = plt.subplots(figsize=(11, 5.5))
-    idx = outline_times(t, s.output.outline_interval)
+    # From the module's release on (the sea grows before it), in a frame that follows the
+    # ship's steady advance U t, so that a sailing ship does not smear the picture.
+    t0 = s.initial.module.release_time if s.module.present else 0.0
+    idx = outline_times(t, s.output.outline_interval, t0)
+    U = s.ship.forward_speed
     cmap = plt.get_cmap("viridis")
     X_RP = lay.X_RP.GetAsMatrix4()
     xs_all = []
+
+    def shifted(X, i):
+        Y = X.copy()
+        Y[0, 3] += U * t[i]
+        return Y
+
     for j, i in enumerate(idx):
         col = cmap(j / max(len(idx) - 1, 1))
-        Xr = result.poses["ramp"][i]
+        Xr = shifted(result.poses["ramp"][i], i)
         pr = _outline_xz(lay.ramp_structure.vertices_B, Xr)
         pp = _outline_xz(lay.pontoon_hull.vertices_B, Xr @ X_RP)
         ax.plot(pr[:, 0], pr[:, 1], color=col, lw=0.6, ls="--")
         ax.plot(pp[:, 0], pp[:, 1], color=col, lw=0.6, ls=":")
         if "module" in result.poses:
-            pm = _outline_xz(lay.module_hull.vertices_B, result.poses["module"][i])
+            pm = _outline_xz(lay.module_hull.vertices_B, shifted(result.poses["module"][i], i))
             ax.plot(pm[:, 0], pm[:, 1], color=col, lw=1.0)
             xs_all.append(pm[:, 0])
     xs = np.concatenate(xs_all + [np.array([-3.0, s.ramp.length + 3.0])])
@@ -77,23 +87,26 @@ def render_figures(result) -> dict[str, bytes]:
     if wf is None or wf.is_still:
         ax.plot([x_lo, x_hi], [0.0, 0.0], color="tab:blue", lw=1.5, label="still water")
     else:
-        pts = np.stack([xw, np.zeros_like(xw), np.zeros_like(xw)], axis=1)
         for j, i in enumerate(idx):
             col = cmap(j / max(len(idx) - 1, 1))
+            pts = np.stack([xw - U * t[i], np.zeros_like(xw), np.zeros_like(xw)], axis=1)
             ax.plot(xw, wf.elevation(pts, t[i]), color=col, lw=0.5, alpha=0.7)
         ax.plot([], [], color="tab:blue", lw=0.5, label="wave surface (y = 0)")
-    sh = s.ship
-    ax.fill([x_lo, 0, 0, x_lo], [sh.hinge_height, sh.hinge_height, -sh.draught, -sh.draught],
-            color="0.85", zorder=0, label="ship stern")
+    for j, i in enumerate(idx):
+        ps = _outline_xz(lay.ship_hull.vertices_B, shifted(result.poses["ship"][i], i))
+        if j == 0:
+            ax.fill(ps[:, 0], ps[:, 1], color="0.85", zorder=0, label="ship stern", lw=0)
+        else:
+            ax.plot(ps[:, 0], ps[:, 1], color="0.6", lw=0.3, zorder=0)
     ax.plot([], [], color="k", lw=1.0, label="module")
     ax.plot([], [], color="k", lw=0.6, ls="--", label="ramp structure")
     ax.plot([], [], color="k", lw=0.6, ls=":", label="pontoon")
     ax.set_xlim(x_lo, x_hi)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (aft) [m]")
+    ax.set_xlabel("x (aft) [m]" if U == 0 else f"x + {U:g} t (aft, following the ship) [m]")
     ax.set_ylabel("z (up) [m]")
     ax.set_title(f"Fig. 6 - module and ramp outlines every {s.output.outline_interval:g} s "
-                 f"({s.name}, t = 0 ... {t[-1]:.1f} s, dark to light)")
+                 f"({s.name}, t = {t[idx[0]]:.1f} ... {t[-1]:.1f} s, dark to light)")
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

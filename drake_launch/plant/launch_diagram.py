@@ -297,6 +297,10 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
                                          np.zeros(3))
         p_CA = X_WC.inverse().multiply(initial_module_pose(s, layout).multiply(p_MH))
         wn = 2 * math.pi * 5.0
+        # Pre-stretch the wire by the along-slope weight so that the module starts at rest
+        # (friction is regularised to zero at rest): anchor up-slope by M g sin θ / k.
+        theta = math.atan2(-X_WC.rotation().matrix()[2, 0], X_WC.rotation().matrix()[0, 0])
+        p_CA = p_CA - np.array([math.sin(theta) * s.environment.gravity / wn**2, 0.0, 0.0])
         systems["release_hook"] = ReleaseHook.AddToBuilder(
             builder, plant, bodies["module"], carrier, p_MH, p_CA, mi.release_time,
             s.module.mass * wn * wn, 2 * s.module.mass * wn)
@@ -325,7 +329,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         if hulls or prescribed is not None:
             systems["added_mass"] = AddedMass.AddToBuilder(
                 builder, plant, mux.get_output_port(), systems.get("wetted_surface"), hulls,
-                prescribed)
+                prescribed, systems["waves"])
     diagnostics = {}
     if "node_contact" in systems:
         diagnostics["contact_summary"] = systems["node_contact"].GetOutputPort("contact_summary")

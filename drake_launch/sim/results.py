@@ -147,8 +147,24 @@ def _columns(ld, t, X, A, diag) -> tuple[dict, dict]:
     rate = diag.get("wetted_area_rate")
     cols["module_wetted_area_rate"] = rate[:, k] if (rate is not None and k is not None) \
         else np.zeros(n)
+    # Waves: elevation at the ramp's free end (centre of its end edge) and the module's
+    # velocity relative to the water at its centre of mass.
+    wf = ld.wave_field
+    zeta_end = np.zeros(n)
+    u_cm = np.zeros((n, 3))
+    if not wf.is_still:
+        end_R = np.array([s.ramp.length, 0.0, 0.0])
+        for i in range(n):
+            p_end = poses["ramp"][i][:3, :3] @ end_R + poses["ramp"][i][:3, 3]
+            zeta_end[i] = wf.elevation(p_end[None, :], t[i])[0]
+            if module is not None:
+                u_cm[i] = wf.velocity(p_com[i][None, :], t[i])[0]
+    cols["wave_elevation_ramp_end"] = zeta_end
+    v_rel = v_com - u_cm
+    for j, ax in enumerate("xyz"):
+        cols[f"module_relative_v{ax}"] = v_rel[:, j]
     extra = dict(poses=poses, a_com=a_com, alpha=alpha, spec_M=spec_M, v_com=v_com,
-                 ramp_angle=ramp_angle, ramp_normal=f["ramp_normal_force"])
+                 v_rel=v_rel, ramp_angle=ramp_angle, ramp_normal=f["ramp_normal_force"])
     return cols, extra
 
 
@@ -219,9 +235,11 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
     cf_pk, cf_t = _peak(ts, scols["contact_force"])
     ra_i = int(np.argmax(sx["ramp_angle"]))
     entry = _first_time(ts, scols["module_wetted_area"] > 0.0) if module is not None else None
-    entry_v = None
+    entry_v = entry_rel = None
     if entry is not None:
-        entry_v = sx["v_com"][int(np.flatnonzero(ts == entry)[0])].tolist()
+        k_e = int(np.flatnonzero(ts == entry)[0])
+        entry_v = sx["v_com"][k_e].tolist()
+        entry_rel = sx["v_rel"][k_e].tolist()
     summary = {
         "scenario": s.name,
         "duration": float(ts[-1]),
@@ -229,6 +247,7 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
         "module_still_on_ramp_at_end": still_on_ramp,
         "water_entry_time": entry,
         "module_velocity_at_water_entry": entry_v,
+        "module_velocity_relative_to_water_at_entry": entry_rel,
         "peak_acceleration": {
             "ax": acc_entry(ax_pk, ax_t),
             "az": acc_entry(az_pk, az_t),

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from drake_launch.waves.kernels import surface_kinematics, water_velocity
+from drake_launch.waves.kernels import surface_kinematics, water_acceleration, water_velocity
 
 
 def wave_number(omega: np.ndarray, depth: float, g: float) -> np.ndarray:
@@ -143,6 +143,13 @@ class WaveField:
             return np.zeros((P.shape[0], 3))
         return water_velocity(P, *self._args(t))
 
+    def acceleration(self, p_W: np.ndarray, t: float) -> np.ndarray:
+        """Local water acceleration ∂u/∂t (N, 3) [m/s²] at points p_W (N, 3)."""
+        P = np.ascontiguousarray(np.atleast_2d(p_W), dtype=float)
+        if self.is_still:
+            return np.zeros((P.shape[0], 3))
+        return water_acceleration(P, *self._args(t))
+
     def kinematics(self, p_W: np.ndarray, t: float, want_velocity: bool = True):
         """(ζ (N,), p_dyn (N,) [Pa], u (N, 3) [m/s] or None) at points p_W (N, 3).
 
@@ -174,6 +181,9 @@ class WaveSnapshot:
 
     def velocity(self, p_W: np.ndarray):
         return self.field.velocity(p_W, self.t)
+
+    def acceleration(self, p_W: np.ndarray):
+        return self.field.acceleration(p_W, self.t)
 
     @property
     def is_still(self) -> bool:

@@ -214,3 +214,40 @@ def water_velocity(P, a, w, k, kx, ky, phase, t, h):
         u[i, 1] = uy
         u[i, 2] = uz
     return u
+
+
+@njit(cache=True, fastmath=FAST)
+def water_acceleration(P, a, w, k, kx, ky, phase, t, h):
+    """Local water acceleration ∂u/∂t (n, 3) [m/s²] at points P (n, 3) (linear theory:
+    u ∝ cos θ, θ = k·x − ωt + φ, so ∂/∂t brings ω sin θ), Wheeler-stretched."""
+    n = P.shape[0]
+    m = a.shape[0]
+    out = np.zeros((n, 3))
+    c0 = phase - w * t
+    aw2 = a * w * w
+    kk = np.where(k > 0, k, 1.0)
+    ekx = kx / kk
+    eky = ky / kk
+    C = np.empty(m)
+    S = np.empty(m)
+    for i in range(n):
+        x, y, z = P[i, 0], P[i, 1], P[i, 2]
+        s0 = 0.0
+        for j in range(m):
+            s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
+            C[j] = c
+            S[j] = s
+            s0 += a[j] * c
+        zs = _stretch(z, s0, h)
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        for j in range(m):
+            _, fc, fs = _profiles(k[j], zs, h)
+            ax += aw2[j] * fc * S[j] * ekx[j]
+            ay += aw2[j] * fc * S[j] * eky[j]
+            az -= aw2[j] * fs * C[j]
+        out[i, 0] = ax
+        out[i, 1] = ay
+        out[i, 2] = az
+    return out

@@ -8,7 +8,9 @@ and `construct.direction.cartwright`). The discretisation is ours:
 
 - frequencies: n equal bins over [f_lo, f_hi] = [lo · f_p, hi · f_p]; each component sits
   at a random frequency inside its bin (seeded), so the record does not repeat after
-  1/Δf; amplitude a = √(2 S(f) Δf) (with spreading √(2 S(f) G(θ) Δf Δθ));
+  1/Δf; its variance a²/2 is the spectrum's integral over the bin (with spreading, times
+  the spreading's share of its direction bin), so Σ a²/2 = m0 of the band whatever the
+  seed;
 - phases: uniform on [0, 2π) from `numpy.random.default_rng(seed)`;
 - directions: with spreading, n_dir equal bins over β_m ± 90°.
 
@@ -27,9 +29,7 @@ import numpy as np
 from drake_launch.errors import ScenarioError
 
 
-def spectrum_density(kind: str, f: np.ndarray, hs: float, tp: float, gamma: float) -> np.ndarray:
-    """One-sided variance density S(f) [m²/Hz] at frequencies f [Hz], scaled so that
-    4 √m0 = Hs over the wide range 0.02 f_p … 20 f_p (wavespectra)."""
+def _fine_spectrum(kind: str, hs: float, tp: float, gamma: float):
     from wavespectra.construct import frequency
 
     fp = 1.0 / tp
@@ -40,6 +40,21 @@ def spectrum_density(kind: str, f: np.ndarray, hs: float, tp: float, gamma: floa
         S = np.asarray(frequency.pierson_moskowitz(fine, fp=fp, hs=hs))
     else:
         raise ValueError(f"unknown spectrum '{kind}'")
+    return fine, S
+
+
+def bin_variances(kind, edges, hs, tp, gamma) -> np.ndarray:
+    """∫ S df over each frequency bin [edges[i], edges[i+1]] [m²] (trapezoid on a fine
+    grid of the wavespectra spectrum)."""
+    fine, S = _fine_spectrum(kind, hs, tp, gamma)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (S[1:] + S[:-1]) * np.diff(fine))])
+    return np.diff(np.interp(edges, fine, cum))
+
+
+def spectrum_density(kind: str, f: np.ndarray, hs: float, tp: float, gamma: float) -> np.ndarray:
+    """One-sided variance density S(f) [m²/Hz] at frequencies f [Hz], scaled so that
+    4 √m0 = Hs over the wide range 0.02 f_p … 20 f_p (wavespectra)."""
+    fine, S = _fine_spectrum(kind, hs, tp, gamma)
     return np.interp(f, fine, S, left=0.0, right=0.0)
 
 
@@ -63,17 +78,17 @@ def spectrum_components(kind, hs, tp, gamma, direction_deg, spreading_s, n_compo
     edges = np.linspace(lo * fp, hi * fp, n_f + 1)
     df = edges[1] - edges[0]
     f = edges[:-1] + rng.uniform(0.0, 1.0, n_f) * df
-    S = spectrum_density(kind, f, hs, tp, gamma)
+    var = bin_variances(kind, edges, hs, tp, gamma)
     if n_dir == 1:
-        a = np.sqrt(2.0 * S * df)
+        a = np.sqrt(2.0 * var)
         beta = np.full(n_f, math.radians(direction_deg))
         freq = f
     else:
         dth = 180.0 / n_dir
         th = direction_deg - 90.0 + dth * (np.arange(n_dir) + 0.5)
         G = spreading_weights(th, direction_deg, spreading_s)
-        G = G / (G.sum() * dth)  # normalised on the ±90° sector
-        a = np.sqrt(2.0 * np.outer(S, G) * df * dth).ravel()
+        share = G / G.sum()  # the spreading's share of each direction bin (±90° sector)
+        a = np.sqrt(2.0 * np.outer(var, share)).ravel()
         freq = np.repeat(f, n_dir)
         beta = np.radians(np.tile(th, n_f))
     phase = rng.uniform(0.0, 2 * math.pi, a.size)
