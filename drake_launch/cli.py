@@ -1,8 +1,10 @@
 """The `drake-launch` command line.
 
     drake-launch run SCENARIO [--set key.path=value ...] [--out DIR] [--no-progress]
+                     [--playback [--playback-forces] [--meshcat-host HOST]]
     drake-launch show SCENARIO [--set ...]        print the resolved scenario (all keys)
     drake-launch model SCENARIO --out DIR [--set ...]   write the SDFormat model + meshes
+    drake-launch play DIR [--host HOST] [--port N] [--forces]   serve a run in Meshcat
 
 Exit status: 0 success; 2 bad input (scenario, override, mesh, arguments), with a message
 naming the file, the key and the allowed range; 3 the simulation diverged (time, body,
@@ -12,7 +14,9 @@ cause); no traceback for either, and no output files from a failed run.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import time
 from pathlib import Path
 
 from drake_launch.errors import DrakeLaunchError, SimulationDiverged
@@ -39,12 +43,27 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser(
         "run", help="simulate a scenario and write its outputs",
         description="Simulate SCENARIO and write timeseries.csv, summary.json, "
-                    "scenario_resolved.yaml and the figures fig6/7/8 (PNG) to --out.")
+                    "scenario_resolved.yaml, trajectory.npz (what 'drake-launch play' "
+                    "replays), the figures fig6/7/8 (PNG) and, with --playback, "
+                    "playback.html to --out.")
     _add_scenario_args(run)
     run.add_argument("--out", type=Path, default=None,
                      help="output folder (default: runs/<scenario name>)")
     run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    run.add_argument("--playback", action="store_true",
+                     help="also record the launch in Meshcat and write playback.html: a "
+                          "self-contained page (no server needed) that plays the module, "
+                          "ramp, pontoon, ship's stern and water surface")
+    run.add_argument("--playback-forces", action="store_true",
+                     help="draw in playback.html the contact force (magenta) and the "
+                          "hydrostatic + drag + slamming force (green) on the module as "
+                          "arrows from its centre of mass, 4 m per module weight (implies "
+                          "--playback)")
+    run.add_argument("--meshcat-host", default="localhost", metavar="HOST",
+                     help="with --playback: interface on which the Meshcat server that "
+                          "builds playback.html listens while it does (default: localhost; "
+                          "'*' for all interfaces)")
 
     show = sub.add_parser("show", help="print the resolved scenario, defaults included",
                           description="Print SCENARIO with overrides merged over the "
@@ -56,6 +75,22 @@ def build_parser() -> argparse.ArgumentParser:
                                        "hull meshes of SCENARIO into --out.")
     _add_scenario_args(model)
     model.add_argument("--out", type=Path, required=True, help="folder to write into")
+
+    play = sub.add_parser(
+        "play", help="serve a recorded run live in Meshcat",
+        description="Serve the run recorded in DIR (trajectory.npz and "
+                    "scenario_resolved.yaml, written by 'drake-launch run') live in "
+                    "Meshcat for interactive viewing, without re-simulating; prints the "
+                    "URL to open and serves until Ctrl-C.")
+    play.add_argument("run_dir", type=Path, metavar="DIR", help="output folder of a run")
+    play.add_argument("--host", default="localhost",
+                      help="interface to listen on (default: localhost; '*' for all "
+                           "interfaces)")
+    play.add_argument("--port", type=int, default=None,
+                      help="TCP port (default: the first free one from 7000; 0: any free "
+                           "port)")
+    play.add_argument("--forces", action="store_true",
+                      help="draw the contact and hydrodynamic force arrows on the module")
     return parser
 
 
@@ -66,8 +101,27 @@ def _cmd_run(args) -> int:
 
     scenario = load_scenario(args.scenario, args.overrides)
     out = args.out or Path("runs") / scenario.name
+    meshcat = None
+    if args.playback or args.playback_forces:
+        from drake_launch.viz.playback import make_meshcat, quiet_drake_log
+
+        # Started before the run, so a host that cannot be used fails at once; it only
+        # lives while playback.html is built, so its "listening at" line is not shown.
+        with quiet_drake_log():
+            meshcat = make_meshcat(host=args.meshcat_host, port=0)
     result = run_launch(scenario, progress=not args.no_progress)
+    html = None
+    if meshcat is not None:
+        from drake_launch.viz.playback import record_launch
+
+        record_launch(meshcat, result, show_forces=args.playback_forces)
+        html = meshcat.StaticHtml()
     written = write_outputs(result, out, figures=False if args.no_figures else None)
+    if html is not None:
+        from drake_launch.output.write import atomic_write_text
+
+        atomic_write_text(out / "playback.html", html)
+        written["playback.html"] = out / "playback.html"
     s = result.summary
     ratio = s["simulated_to_wall_time_ratio"]
     left = s["last_ramp_contact_end_time"]
@@ -98,10 +152,34 @@ def _cmd_model(args) -> int:
     return 0
 
 
+def _cmd_play(args) -> int:
+    from drake_launch.viz.playback import make_meshcat, record_launch
+    from drake_launch.viz.recorded import load_recorded_run
+
+    result = load_recorded_run(args.run_dir)
+    meshcat = make_meshcat(host=args.host, port=args.port)
+    record_launch(meshcat, result, show_forces=args.forces)
+    print(f"{result.scenario.name}: serving {args.run_dir} at {meshcat.web_url()} "
+          "(Ctrl-C to stop)", flush=True)
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, stop)  # a service manager's stop: same exit
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        print("stopped", flush=True)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    return 0
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model}
+    commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model, "play": _cmd_play}
     try:
         return commands[args.command](args)
     except SimulationDiverged as exc:

@@ -318,7 +318,7 @@ def record_launch(meshcat: Meshcat, result, frames_per_second: float = 30.0,
 
 
 @contextlib.contextmanager
-def _quiet_drake_log():
+def quiet_drake_log():
     """Hide Drake's 'Meshcat listening at ...' line for a server that lives a moment."""
     logger = logging.getLogger("drake")
     level = logger.level
@@ -337,7 +337,7 @@ def playback_html(result, frames_per_second: float = 30.0, show_forces: bool = F
     A Meshcat server is started on ``host`` (an ephemeral port) just long enough to build
     the scene. ``kwargs`` go to `record_launch`.
     """
-    with _quiet_drake_log():
+    with quiet_drake_log():
         meshcat = make_meshcat(host=host, port=0)
     record_launch(meshcat, result, frames_per_second=frames_per_second,
                   show_forces=show_forces, **kwargs)
