@@ -170,7 +170,9 @@ def _cmd_play(args) -> int:
         while True:
             time.sleep(0.5)
     except KeyboardInterrupt:
-        print("stopped", flush=True)
+        # Drake's Meshcat lets an open browser's idle connections time out (~10 s).
+        print("stopped; closing Meshcat (an open browser tab can hold it ~10 s)",
+              flush=True)
     finally:
         signal.signal(signal.SIGTERM, previous)
     return 0
