@@ -174,7 +174,8 @@ def _set_mesh(meshcat: Meshcat, path: str, V: np.ndarray, F: np.ndarray, rgba: R
 
 
 def _record_water(meshcat, anim, result, t_frames, fps, water_fps, max_surfaces):
-    """Draw the water: a flat plane in still water, one surface per water frame in waves.
+    """Draw the water: a flat plane in still water, one surface per water frame in waves
+    (``t_frames`` the times of the animation frames [s]).
 
     Returns the number of surfaces drawn."""
     x_lo, x_hi, y_half = water_region(result)
@@ -184,7 +185,7 @@ def _record_water(meshcat, anim, result, t_frames, fps, water_fps, max_surfaces)
         V, F = water_grid(x_lo, x_hi, y_half, max(x_hi - x_lo, 2 * y_half))
         _set_mesh(meshcat, path, V, F, COLOURS["water"])
         return 1
-    T = float(t_frames[-1])
+    t0, T = float(t_frames[0]), float(t_frames[-1] - t_frames[0])
     rate = min(water_fps, fps, (max_surfaces - 1) / T if T > 0 else fps)
     # Each surface starts on an animation frame; duplicates (rate ≈ fps) are dropped.
     frames = np.unique(np.round(frame_times(T, rate) * fps).astype(int))
@@ -193,7 +194,7 @@ def _record_water(meshcat, anim, result, t_frames, fps, water_fps, max_surfaces)
     for i, f in enumerate(frames):
         p = f"{path}/k{i:04d}"
         V = V0.copy()
-        V[:, 2] = field.elevation(V0, f / fps)
+        V[:, 2] = field.elevation(V0, t0 + f / fps)
         _set_mesh(meshcat, p, V, F, COLOURS["water"])
         meshcat.SetProperty(p, "visible", i == 0)
         anim.SetProperty(0, p, "visible", i == 0)
@@ -304,7 +305,7 @@ def record_launch(meshcat: Meshcat, result, frames_per_second: float = 30.0,
         meshcat.SetTransform(path, RigidTransform(X_f[0]))
         for k in range(t_frames.size):
             anim.SetTransform(k, path, RigidTransform(X_f[k]))
-    _record_water(meshcat, anim, result, t_frames - t[0], frames_per_second,
+    _record_water(meshcat, anim, result, t_frames, frames_per_second,
                   water_frames_per_second, max_water_surfaces)
     if show_forces and "module" in result.poses:
         _record_forces(meshcat, anim, result, t_frames)
