@@ -25,8 +25,8 @@ and the coupling terms the paper's simplified form leaves out. In waves the adde
 acts on the acceleration relative to the water, A (V̇ − U̇_w), U̇_w the water's local
 acceleration at Bcm (translation only): with the Froude–Krylov pressure on the panels this
 is the long-wave diffraction force, so that a small body follows the surface. The rate of
-change of A is not here: its growth is the slamming force (`slamming.py`); its shrinking acts on nothing
-(paper: "only when the boat bumps into water").
+change of A is not here: its growth is the slamming force (`slamming.py`); its shrinking
+acts on nothing (paper: "only when the boat bumps into water").
 
 Prescribed motion (the ship in `ship.motion = rao`, or sailing at constant speed): the
 same solve with the ship's six accelerations known. They are the prescription's

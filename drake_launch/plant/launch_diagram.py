@@ -49,9 +49,9 @@ from drake_launch.ship.motion import ShipMotion
 from drake_launch.ship.rao import read_rao_table
 from drake_launch.sim.recorder import LaunchRecorder
 from drake_launch.waves import sea_states
-from drake_launch.wind.system import Wind
 from drake_launch.waves.field import WaveField
 from drake_launch.waves.system import Waves
+from drake_launch.wind.system import Wind
 
 
 @dataclasses.dataclass
