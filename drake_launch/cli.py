@@ -76,6 +76,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scenario_args(model)
     model.add_argument("--out", type=Path, required=True, help="folder to write into")
 
+    _add_stability_parser(sub)
+
     play = sub.add_parser(
         "play", help="serve a recorded run live in Meshcat",
         description="Serve the run recorded in DIR (trajectory.npz and "
@@ -92,6 +94,101 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_argument("--forces", action="store_true",
                       help="draw the contact and hydrodynamic force arrows on the module")
     return parser
+
+
+def _add_stability_parser(sub):
+    st = sub.add_parser(
+        "stability", help="ramp equilibrium, linearisation, modes; stability maps",
+        description="Find the static equilibrium of the ramp with its pontoon (alone, or "
+                    "with the module resting on it, held by its hook) in still water, "
+                    "linearise the Diagram about it and report the equilibrium angle, the "
+                    "restoring-moment slope about the hinge, the ramp's pitch period and "
+                    "damping ratio and all eigenvalues with their modes (stability.json). "
+                    "With --map, sweep hinge height x module station x pontoon volume on "
+                    "a Dask cluster and write stability_map.csv and one PNG per station.")
+    _add_scenario_args(st)
+    st.add_argument("--station", type=float, default=None, metavar="S",
+                    help="module's trailing end S m down the ramp (default: the ramp alone)")
+    st.add_argument("--hinge-height", type=float, default=None, metavar="H",
+                    help="hinge height above nominal still water [m] (default: scenario)")
+    st.add_argument("--sea-level", type=float, default=0.0, metavar="Z",
+                    help="rise of the mean water level above nominal [m] (default 0)")
+    st.add_argument("--pontoon-volume", type=float, default=None, metavar="V",
+                    help="pontoon volume [m^3] (its height changes; default: scenario)")
+    st.add_argument("--out", type=Path, default=None,
+                    help="output folder (default: runs/<scenario name>_stability)")
+    st.add_argument("--map", action="store_true", help="sweep and write stability maps")
+    st.add_argument("--hinge-heights", default="4:10:0.5", metavar="A:B:STEP|LIST",
+                    help="hinge heights of the map [m] (default 4:10:0.5)")
+    st.add_argument("--stations", default="none,0.5,3,6", metavar="LIST",
+                    help="module stations of the map [m], 'none' = ramp alone "
+                         "(default none,0.5,3,6)")
+    st.add_argument("--pontoon-volumes", default="30:70:10", metavar="A:B:STEP|LIST",
+                    help="pontoon volumes of the map [m^3] (default 30:70:10)")
+    st.add_argument("--workers", type=int, default=2,
+                    help="Dask worker processes for the map (default 2)")
+    return st
+
+
+def _cmd_stability(args) -> int:
+    import json
+
+    from drake_launch.output.write import atomic_write_bytes, atomic_write_text
+    from drake_launch.scenario.load import load_scenario
+    from drake_launch.stability.maps import map_pngs, parse_range, rows_csv, stability_map
+    from drake_launch.stability.study import ramp_stability
+
+    s = load_scenario(args.scenario, args.overrides)
+    out = args.out or Path("runs") / f"{s.name}_stability"
+    if args.workers < 1:
+        raise DrakeLaunchError("--workers: must be at least 1")
+    if args.map:
+        try:
+            hs = parse_range(args.hinge_heights)
+            vols = parse_range(args.pontoon_volumes)
+            stations = [None if x.strip().lower() == "none" else float(x)
+                        for x in args.stations.split(",") if x.strip()]
+        except ValueError as exc:
+            raise DrakeLaunchError(f"bad map range: {exc}") from None
+        rows = stability_map(s, hs, stations, vols, args.sea_level, workers=args.workers,
+                             progress=not getattr(args, "no_progress", False))
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(out / "stability_map.csv", rows_csv(rows))
+        for name, data in map_pngs(rows, s.name).items():
+            atomic_write_bytes(out / name, data)
+        n_bad = sum(1 for r in rows if r.get("converged") and not r.get("stable"))
+        print(f"{len(rows)} points, {n_bad} unstable; wrote {out / 'stability_map.csv'} and "
+              f"{len(set(r['module_station'] for r in rows))} maps")
+        return 0
+    r = ramp_stability(s, args.station, args.hinge_height, args.sea_level,
+                       args.pontoon_volume)
+    report = {k: v for k, v in r.items() if not k.startswith("_")}
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "stability.json", json.dumps(_plain(report), indent=2) + "\n")
+    where = "ramp alone" if args.station is None else f"module at {args.station:g} m"
+    print(f"{s.name}, {where}, hinge {report['hinge_height_above_water']:.2f} m above water: "
+          f"equilibrium {report['equilibrium_angle_deg']:.3f} deg"
+          f"{' (on its stop)' if report['on_stop'] else ''}, pontoon {report['pontoon']}, "
+          f"restoring slope {report['restoring_moment_slope']:.4g} N m/rad, pitch period "
+          f"{report['pitch_period'] or float('nan'):.3f} s, damping ratio "
+          f"{report['pitch_damping_ratio'] or 0.0:.4f}, "
+          f"{'stable' if report['stable'] else 'UNSTABLE'} ({report['linearisation']['method']})")
+    print(f"  wrote {out / 'stability.json'}")
+    return 0 if report["converged"] else 3
+
+
+def _plain(x):
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.bool_):
+        return bool(x)
+    return x
 
 
 def _cmd_run(args) -> int:
@@ -181,7 +278,8 @@ def _cmd_play(args) -> int:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model, "play": _cmd_play}
+    commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model, "play": _cmd_play,
+                "stability": _cmd_stability}
     try:
         return commands[args.command](args)
     except SimulationDiverged as exc:

@@ -101,6 +101,7 @@ def render_sdf(s: Scenario, layout: Layout) -> str:
       <axis>
         <xyz expressed_in="ship">0 1 0</xyz>
         <limit><lower>{_f(lo)}</lower><upper>{_f(hi)}</upper></limit>
+        <dynamics><damping>{_f(r.hinge_damping)}</damping></dynamics>
       </axis>
     </joint>"""
         ramp_pose = f"0 0 {_f(h)} 0 0 0"

@@ -145,6 +145,10 @@ class RampConfig:
     stop_damping: float = P(1.0e8, 0.0, 1e12,
                             "c of the stop: damping ratio ~0.35 against ~1e7 kg m^2 about the "
                             "hinge", "N m s/rad")
+    hinge_damping: float = P(0.0, 0.0, 1e12,
+                             "linear damping of the hinge rotation (friction, and the wave "
+                             "radiation of the pontoon that the panel model lacks); the "
+                             "paper has none", "N m s/rad")
     lock_angle_deg: float | None = P(None, -90.0, 90.0,
                                         "weld the ramp at this angle (null = free hinge)",
                                         "deg")

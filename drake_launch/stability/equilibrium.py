@@ -1,0 +1,165 @@
+"""Static equilibrium of the ramp (and of the module resting on it) in still water.
+
+The stability configuration of a scenario (`stability_scenario`): still water, a fixed
+ship, the ramp free on its hinge, and either no module or the module resting on the ramp
+at a given station, held by its hook (never released). The equilibrium is the
+configuration where the Diagram's accelerations vanish at zero velocity. By symmetry the
+module stays on the centre plane (y = roll = yaw = 0), so the unknowns are the ramp angle
+θ and, with the module, its station s along the ramp, its offset n normal to the deck and
+its pitch φ relative to the ramp; the equations are the hinge acceleration and the
+module's ω̇_y, v̇_x, v̇_z.
+
+The hinge moment can be flat (a fully immersed or a dry pontoon) and is stiff at the
+stops, so θ is not left to a Newton step: the hinge acceleration is scanned over the stop
+range widened by 3° on each side (the stops' springs make an equilibrium there when the
+ramp rests on one), every sign change is bracketed and refined with scipy's `brentq`, and
+the module's three unknowns are solved at each θ with `root` (hybrid Powell), from the
+last solution. Equilibria where the hinge acceleration falls through zero are stable in
+the static sense; the one nearest the scenario's initial angle is returned, all are listed.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from scipy.optimize import root
+
+from drake_launch.errors import DrakeLaunchError
+from drake_launch.plant.launch_diagram import LaunchDiagram, make_launch_diagram
+from drake_launch.plant.layout import X_WS_at_rest
+
+
+def stability_scenario(s, station: float | None, hinge_height: float | None = None,
+                       sea_level: float = 0.0, pontoon_volume: float | None = None):
+    """A copy of scenario ``s`` set up for a stability study (module docstring).
+
+    Args:
+        station: the module's trailing end along the ramp [m]; None: no module.
+        hinge_height: hinge height above the *nominal* still water [m] (default: the
+            scenario's).
+        sea_level: rise of the mean water level above nominal [m]; it lowers the hinge's
+            height above the water by as much.
+        pontoon_volume: pontoon volume [m³] (its height changes, length and breadth stay).
+    """
+    s = copy.deepcopy(s)
+    h = s.ship.hinge_height if hinge_height is None else hinge_height
+    s.ship.hinge_height = h - sea_level
+    s.ship.motion = "fixed"
+    s.ship.forward_speed = 0.0
+    s.effects.waves = False
+    s.effects.wind = False
+    s.ramp.lock_angle_deg = None
+    if pontoon_volume is not None:
+        s.pontoon.height = pontoon_volume / (s.pontoon.length * s.pontoon.breadth)
+    if station is None:
+        s.module.present = False
+    else:
+        s.module.present = True
+        s.initial.module.placement = "on_ramp"
+        s.initial.module.station = station
+        s.initial.module.release_time = math.inf  # the hook never lets go
+        s.initial.module.velocity = [0.0, 0.0, 0.0]
+        s.initial.module.angular_velocity = [0.0, 0.0, 0.0]
+    s.initial.ramp_angular_velocity = 0.0
+    return s
+
+
+@dataclasses.dataclass
+class Equilibrium:
+    """A static equilibrium of a stability configuration."""
+
+    launch: LaunchDiagram
+    context: object  # Diagram context at the equilibrium (zero velocity)
+    angle: float  # ramp angle θ [rad]
+    module: tuple | None  # (s, n, φ) of the module relative to the ramp, or None
+    residual: float  # max |acceleration| left [rad/s², m/s²]
+    converged: bool
+    all_angles: list = dataclasses.field(default_factory=list)  # [(θ, statically stable)]
+
+
+def _set(ld: LaunchDiagram, context, u):
+    pc = ld.plant_context(context)
+    ld.plant.SetVelocities(pc, np.zeros(ld.plant.num_velocities()))
+    theta = u[0]
+    ld.hinge.set_angle(pc, theta)
+    if "module" in ld.bodies:
+        s, n, phi = u[1:]
+        X_WR = X_WS_at_rest(ld.scenario) @ RigidTransform(RotationMatrix.MakeYRotation(theta),
+                                                          np.zeros(3))
+        X_RM = RigidTransform(RotationMatrix.MakeYRotation(phi), [s, 0.0, n])
+        ld.plant.SetFreeBodyPose(pc, ld.bodies["module"], X_WR @ X_RM)
+
+
+def _residual(ld: LaunchDiagram, context, u):
+    _set(ld, context, u)
+    xd = ld.diagram.EvalTimeDerivatives(context).CopyToVector()
+    plant = ld.plant
+    nq = plant.num_positions()
+    r = [xd[nq + ld.hinge.velocity_start()]]
+    if "module" in ld.bodies:
+        v0 = ld.bodies["module"].floating_velocities_start_in_v()
+        # [ω̇; v̇] of the free body: ω̇_y, v̇_x, v̇_z.
+        r += [xd[nq + v0 + 1], xd[nq + v0 + 3], xd[nq + v0 + 5]]
+    return np.array(r)
+
+
+def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) -> Equilibrium:
+    """The static equilibrium of stability scenario ``s`` (see `stability_scenario`)."""
+    from scipy.optimize import brentq
+
+    ld = launch if launch is not None else make_launch_diagram(s)
+    if ld.hinge is None:
+        raise DrakeLaunchError("a stability study needs the ramp free on its hinge "
+                               "(ramp.lock_angle_deg: null)")
+    context = ld.create_context()
+    theta0 = math.radians(s.initial.ramp_angle_deg)
+    has_module = "module" in ld.bodies
+    guess = {"m": None}
+    if has_module:
+        pc = ld.plant_context(context)
+        X_RM = (ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["ramp"]).inverse()
+                @ ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]))
+        guess["m"] = np.array([X_RM.translation()[0], X_RM.translation()[2], 0.0])
+
+    def module_at(theta):
+        if not has_module:
+            return np.zeros(0)
+        sol = root(lambda m: _residual(ld, context, np.r_[theta, m])[1:], guess["m"],
+                   method="hybr", options=dict(xtol=1e-13, maxfev=200))
+        if np.max(np.abs(_residual(ld, context, np.r_[theta, sol.x])[1:])) < 1e-6:
+            guess["m"] = sol.x
+        return sol.x
+
+    def hinge(theta):
+        return _residual(ld, context, np.r_[theta, module_at(theta)])[0]
+
+    lo = math.radians(s.ramp.min_angle_deg - 3.0)
+    hi = math.radians(s.ramp.max_angle_deg + 3.0)
+    grid = np.linspace(lo, hi, int(round(math.degrees(hi - lo))) + 1)
+    # Scan from the initial angle outwards so that the module's solution is continued.
+    order = np.argsort(np.abs(grid - theta0))
+    values = np.empty(grid.size)
+    for i in order:
+        values[i] = hinge(grid[i])
+    roots = []
+    for i in range(grid.size - 1):
+        a, b = values[i], values[i + 1]
+        if a == 0.0 or a * b < 0.0:
+            r = grid[i] if a == 0.0 else brentq(hinge, grid[i], grid[i + 1], xtol=1e-13)
+            roots.append((r, a > b))  # stable when the acceleration falls through zero
+    stable_roots = [r for r, st in roots if st] or [r for r, _ in roots]
+    if not stable_roots:
+        theta = grid[int(np.argmin(np.abs(values)))]
+    else:
+        theta = min(stable_roots, key=lambda r: abs(r - theta0))
+    u = np.r_[theta, module_at(theta)]
+    res = _residual(ld, context, u)
+    err = float(np.max(np.abs(res)))
+    module = tuple(u[1:]) if has_module else None
+    eq = Equilibrium(ld, context, float(theta), module, err, bool(roots) and err < max(tol, 1e-7))
+    eq.all_angles = [(float(r), bool(st)) for r, st in roots]
+    return eq

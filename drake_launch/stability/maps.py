@@ -1,0 +1,131 @@
+"""Stability maps: `ramp_stability` over hinge height × module station × pontoon volume,
+run as a sweep on a Dask cluster (a `distributed.LocalCluster` of worker processes unless
+a client is given), written as CSV and PNG.
+
+Each point builds its own Diagram in its worker (Drake objects are not sent between
+processes; the scenario dataclass is). On each map (one per module station) the colour is
+the equilibrium angle; markers show where the ramp rests on its stop, where the pontoon is
+dry or fully immersed, where the equilibrium is unstable, and where none was found.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+
+import numpy as np
+
+FIELDS = ("hinge_height", "module_station", "pontoon_volume", "converged",
+          "equilibrium_angle_deg", "on_stop", "pontoon", "restoring_moment_slope",
+          "pitch_period", "pitch_damping_ratio", "stable", "max_real_eigenvalue")
+
+
+def _point(s, station, hinge_height, volume, sea_level):
+    from drake_launch.stability.study import ramp_stability
+
+    try:
+        r = ramp_stability(s, station, hinge_height, sea_level, volume)
+    except Exception as exc:  # a point that cannot be built is reported, not fatal
+        return dict(hinge_height=hinge_height, module_station=station,
+                    pontoon_volume=volume, converged=False, error=str(exc))
+    return {k: r[k] for k in FIELDS}
+
+
+def stability_map(s, hinge_heights, stations, volumes, sea_level=0.0, client=None,
+                  workers: int = 2, progress: bool = False) -> list[dict]:
+    """Rows of `FIELDS` for every (hinge height, station, volume); station None = no
+    module."""
+    tasks = [(st, h, v) for st in stations for v in volumes for h in hinge_heights]
+    own = None
+    if client is None:
+        from distributed import Client, LocalCluster
+
+        own = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None, host="127.0.0.1")
+        client = Client(own)
+    try:
+        futures = [client.submit(_point, s, st, h, v, sea_level, pure=False)
+                   for st, h, v in tasks]
+        if progress:
+            from distributed import as_completed
+            from tqdm import tqdm
+
+            for _ in tqdm(as_completed(futures), total=len(futures), desc="stability map"):
+                pass
+        rows = client.gather(futures)
+    finally:
+        if own is not None:
+            client.close()
+            own.close()
+    return rows
+
+
+def rows_csv(rows: list[dict]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(FIELDS) + ["error"], lineterminator="\n",
+                       extrasaction="ignore")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in list(FIELDS) + ["error"]})
+    return buf.getvalue()
+
+
+def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
+    """One PNG per module station: hinge height × pontoon volume."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = {}
+    stations = sorted({r["module_station"] for r in rows}, key=lambda v: -1 if v is None else v)
+    for st in stations:
+        sub = [r for r in rows if r["module_station"] == st]
+        H = np.array(sorted({r["hinge_height"] for r in sub}))
+        V = np.array(sorted({r["pontoon_volume"] for r in sub}))
+        Z = np.full((V.size, H.size), np.nan)
+        for r in sub:
+            if r.get("converged"):
+                i = np.searchsorted(V, r["pontoon_volume"])
+                Z[i, np.searchsorted(H, r["hinge_height"])] = r["equilibrium_angle_deg"]
+        fig, ax = plt.subplots(figsize=(8, 5))
+        dh = (H[1] - H[0]) if H.size > 1 else 1.0
+        dv = (V[1] - V[0]) if V.size > 1 else 1.0
+        im = ax.pcolormesh(np.r_[H - dh / 2, H[-1] + dh / 2], np.r_[V - dv / 2, V[-1] + dv / 2],
+                           Z, cmap="viridis", shading="flat")
+        fig.colorbar(im, ax=ax, label="equilibrium ramp angle [deg]")
+        marks = (("on_stop", lambda r: r.get("on_stop"), "s", "white", "on its stop"),
+                 ("dry", lambda r: r.get("pontoon") == "dry", "v", "orange", "pontoon dry"),
+                 ("full", lambda r: r.get("pontoon") == "fully immersed", "^", "cyan",
+                  "pontoon fully immersed"),
+                 ("unstable", lambda r: r.get("converged") and not r.get("stable"), "x", "red",
+                  "unstable"),
+                 ("none", lambda r: not r.get("converged"), "o", "black", "no equilibrium"))
+        for _, test, m, c, label in marks:
+            pts = [(r["hinge_height"], r["pontoon_volume"]) for r in sub if test(r)]
+            if pts:
+                p = np.array(pts)
+                ax.scatter(p[:, 0], p[:, 1], marker=m, facecolors="none" if m in "so^v" else c,
+                           edgecolors=c, color=c, s=60, label=label, linewidths=1.5)
+        where = "ramp alone" if st is None else f"module's trailing end {st:g} m down the ramp"
+        ax.set_title(f"Ramp stability map ({scenario_name}): {where}")
+        ax.set_xlabel("hinge height above still water [m]")
+        ax.set_ylabel("pontoon volume [m³]")
+        ax.legend(loc="upper left", fontsize=8, framealpha=0.8)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=120)
+        plt.close(fig)
+        key = "ramp_alone" if st is None else f"station_{st:g}m"
+        out[f"stability_map_{key}.png"] = buf.getvalue()
+    return out
+
+
+def parse_range(text: str) -> list[float]:
+    """'4:10:0.5' → [4, 4.5, ..., 10]; '1,2,5' → [1, 2, 5]."""
+    if ":" in text:
+        a, b, c = (float(x) for x in text.split(":"))
+        n = int(math.floor((b - a) / c + 1e-9)) + 1
+        return [round(a + i * c, 10) for i in range(n)]
+    return [float(x) for x in text.split(",") if x.strip()]

@@ -1,0 +1,114 @@
+"""One stability point: equilibrium, restoring-moment slope, linearisation and modes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drake_launch.stability.equilibrium import _set, find_equilibrium, stability_scenario
+from drake_launch.stability.linearize import linearize, modes
+
+
+def hinge_moment(eq, theta: float) -> float:
+    """Moment about the hinge axis (+y_S, positive lowering the free end) [N m] of gravity
+    and of every applied force on the ramp, pontoon and module, with the module carried
+    rigidly at its equilibrium pose relative to the ramp; contact and hook forces between
+    module and ramp cancel."""
+    ld, ctx = eq.launch, eq.context
+    u = [theta] + (list(eq.module) if eq.module is not None else [])
+    _set(ld, ctx, u)
+    plant = ld.plant
+    pc = ld.plant_context(ctx)
+    o = plant.EvalBodyPoseInWorld(pc, ld.bodies["ship"]).translation()
+    axis = plant.EvalBodyPoseInWorld(pc, ld.bodies["ship"]).rotation().matrix()[:, 1]
+    names = [n for n in ("ramp", "pontoon", "module") if n in ld.bodies]
+    idx = {int(ld.bodies[n].index()) for n in names}
+    g = np.array([0.0, 0.0, -ld.scenario.environment.gravity])
+    m = 0.0
+    for n in names:
+        b = ld.bodies[n]
+        p = plant.EvalBodyPoseInWorld(pc, b).multiply(b.default_com())
+        m += np.cross(p - o, b.default_mass() * g) @ axis
+    forces = ld.systems["force_multiplexer"].get_output_port().Eval(
+        ld.systems["force_multiplexer"].GetMyContextFromRoot(ctx))
+    for F in forces:
+        if int(F.body_index) not in idx:
+            continue
+        X = plant.EvalBodyPoseInWorld(pc, plant.get_body(F.body_index))
+        p = X.multiply(F.p_BoBq_B)
+        f = F.F_Bq_W.translational()
+        m += (F.F_Bq_W.rotational() + np.cross(p - o, f)) @ axis
+    return float(m)
+
+
+def ramp_stability(s, station=None, hinge_height=None, sea_level=0.0, pontoon_volume=None):
+    """The stability report of one configuration (see `stability_scenario`): a dict."""
+    sc = stability_scenario(s, station, hinge_height, sea_level, pontoon_volume)
+    eq = find_equilibrium(sc)
+    ld, ctx = eq.launch, eq.context
+    plant = ld.plant
+    # Restoring-moment slope: −dM/dθ by a central difference (the moment is smooth).
+    d = 1e-5
+    slope = -(hinge_moment(eq, eq.angle + d) - hinge_moment(eq, eq.angle - d)) / (2 * d)
+    _set(ld, ctx, [eq.angle] + (list(eq.module) if eq.module is not None else []))
+    x_eq = ctx.get_continuous_state_vector().CopyToVector()
+    names = list(plant.GetStateNames(add_model_instance_prefix=False))
+    lin = linearize(ld.diagram, ctx)
+    ctx.SetContinuousState(x_eq)
+    ms = modes(lin.A, names)
+    nq = plant.num_positions()
+    j_theta = ld.hinge.position_start()
+    j_rate = nq + ld.hinge.velocity_start()
+
+    def share(mode):
+        v = np.abs(mode.vector)
+        return max(v[j_theta], v[j_rate]) / max(v.max(), 1e-300)
+
+    live = [m for m in ms if abs(m.eigenvalue) > 1e-6]
+    pitch = max(live, key=share) if live else None
+    stop = ld.systems["ramp_stop"].GetOutputPort("stop_torque").Eval(
+        ld.systems["ramp_stop"].GetMyContextFromRoot(ctx))[0]
+    ws = ld.systems["wetted_surface"].GetOutputPort("wetted_surface").Eval(
+        ld.systems["wetted_surface"].GetMyContextFromRoot(ctx))
+    names_h = [b.name for b in ws.bodies]
+    k = names_h.index("pontoon")
+    S_wet = float(ws.wetted_area[k])
+    S_all = float(ws.bodies[k].hull.area)
+    state = "dry" if S_wet <= 1e-9 else ("fully immersed" if S_wet >= S_all * (1 - 1e-9)
+                                          else "partly immersed")
+    max_re = max((m.eigenvalue.real for m in ms), default=0.0)
+    # Neutral modes (the module's free sliding across the ramp, the quaternion's norm) sit
+    # at λ ≈ 0 within the linearisation error; growth beyond that is instability.
+    tol = max(1e3 * lin.error, 1e-6)
+    return dict(
+        scenario=s.name,
+        hinge_height=sc.ship.hinge_height + sea_level,
+        sea_level=sea_level,
+        hinge_height_above_water=sc.ship.hinge_height,
+        module_station=station,
+        pontoon_volume=sc.pontoon.length * sc.pontoon.breadth * sc.pontoon.height,
+        converged=eq.converged,
+        residual=eq.residual,
+        equilibrium_angle_deg=math.degrees(eq.angle),
+        all_equilibria=[dict(angle_deg=math.degrees(a), statically_stable=st)
+                        for a, st in eq.all_angles],
+        module_pose_on_ramp=(dict(station=eq.module[0], normal_offset=eq.module[1],
+                                  pitch_deg=math.degrees(eq.module[2]))
+                             if eq.module is not None else None),
+        on_stop=bool(abs(stop) > 0.0),
+        stop_moment=float(stop),
+        pontoon=state,
+        pontoon_wetted_area=S_wet,
+        restoring_moment_slope=slope,
+        pitch_period=pitch.period if pitch is not None else None,
+        pitch_damping_ratio=pitch.damping_ratio if pitch is not None else None,
+        pitch_eigenvalue=[pitch.eigenvalue.real, pitch.eigenvalue.imag] if pitch else None,
+        stable=bool(max_re <= tol),
+        max_real_eigenvalue=float(max_re),
+        linearisation=dict(method=lin.method, error=lin.error),
+        eigenvalues=[[m.eigenvalue.real, m.eigenvalue.imag] for m in ms],
+        modes=[dict(eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag], period=m.period,
+                    damping_ratio=m.damping_ratio, dominant=m.dominant) for m in ms],
+        _equilibrium=eq, _linearization=lin,
+    )

@@ -1,0 +1,147 @@
+"""Ramp stability: equilibria against an independent moment balance, the linearisation
+against a small-amplitude nonlinear simulation of the same Diagram and against Drake's
+own Linearize, and a stability map on a real Dask cluster."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import RevoluteJoint, RevoluteSpring, SpatialInertia
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Linearize
+from scipy.optimize import brentq
+
+from drake_launch.sim.run import run_launch
+from drake_launch.stability.equilibrium import stability_scenario
+from drake_launch.stability.linearize import central_difference, linearize
+from drake_launch.stability.maps import stability_map
+from drake_launch.stability.study import ramp_stability
+from tests.conftest import Ry, make_scenario
+from tests.plant.test_ramp_equilibrium import hinge_moment
+
+
+def module_moment(theta, s, station):
+    """Hinge moment of the module's weight resting on the deck at ``station`` (dry):
+    its centre of mass at (station + x_G, 0, z_G − δ) in the ramp frame, δ the static node
+    compression M g cos θ / (n E)."""
+    m = s.module
+    n_nodes = s.contact.nodes_along * s.contact.nodes_across
+    delta = m.mass * s.environment.gravity * math.cos(theta) / (n_nodes * s.contact.stiffness)
+    p = Ry(theta) @ np.array([station + m.center_of_mass[0], 0.0, m.center_of_mass[2] - delta])
+    return p[0] * m.mass * s.environment.gravity  # (r × F)_y = −r_x F_z, F_z = −M g
+
+
+@pytest.mark.parametrize("station", [None, 0.5])
+def test_equilibrium_angle_matches_the_moment_balance(station):
+    s = make_scenario()
+    r = ramp_stability(s, station)
+    assert r["converged"]
+
+    def total(th):
+        return hinge_moment(th, s) + (module_moment(th, s, station) if station is not None
+                                      else 0.0)
+
+    theta = brentq(total, math.radians(1), math.radians(35.9), xtol=1e-12)
+    # The module's nodes and hook let it settle by a fraction of a millimetre beyond the
+    # estimate δ above: 0.005° bounds that (and the ramp alone agrees to round-off).
+    assert r["equilibrium_angle_deg"] == pytest.approx(math.degrees(theta), abs=5e-3)
+    assert r["stable"] and not r["on_stop"] and r["pontoon"] == "partly immersed"
+    # The restoring-moment slope is the balance's own slope.
+    d = 1e-5
+    slope = -(total(theta + d) - total(theta - d)) / (2 * d)
+    assert r["restoring_moment_slope"] == pytest.approx(slope, rel=0.01)
+
+
+def damped_fit(t, y, T_guess, zeta_guess):
+    """(undamped period, damping ratio) of y(t) = A e^(−ζωt) cos(ω√(1−ζ²) t + φ) + c, by
+    nonlinear least squares (scipy) over the whole record."""
+    from scipy.optimize import curve_fit
+
+    def model(t, A, w, z, ph, c):
+        return A * np.exp(-z * w * t) * np.cos(w * math.sqrt(max(1 - z * z, 1e-12)) * t + ph) + c
+
+    p0 = [np.ptp(y) / 2, 2 * math.pi / T_guess, zeta_guess, 0.0, y[-1]]
+    p, _ = curve_fit(model, t, y, p0=p0, maxfev=20000)
+    return 2 * math.pi / p[1], p[2]
+
+
+@pytest.mark.parametrize("station", [None, 0.5])
+def test_linearised_pitch_matches_a_small_amplitude_simulation(station):
+    # A hinge damper gives the pitch mode a damping ratio worth comparing (~0.1); drag and
+    # slamming are quadratic and vanish in the linearisation, so the swing is kept small
+    # (0.05°) for them to stay below 1 % of the linear damping.
+    s = make_scenario("ramp.hinge_damping=1e6")
+    r = ramp_stability(s, station)
+    T_lin, z_lin = r["pitch_period"], r["pitch_damping_ratio"]
+    assert 0.05 < z_lin < 0.3
+    eq = r["_equilibrium"]
+    sc = stability_scenario(s, station)
+    sc.initial.ramp_angle_deg = math.degrees(eq.angle) + 0.05
+    sc.simulation.duration = 6 * T_lin
+    sc.simulation.sample_rate = 50.0
+    if station is not None:
+        # Start the module at its equilibrium pose relative to the ramp.
+        sc.initial.module.station = eq.module[0]
+    res = run_launch(sc)
+    keep = res.time > 0.5 * T_lin  # after the faster modes' start-up transient
+    T_sim, z_sim = damped_fit(res.time[keep], res["ramp_angle_deg"][keep], T_lin, z_lin)
+    assert T_sim == pytest.approx(T_lin, rel=0.02)
+    assert z_sim == pytest.approx(z_lin, rel=0.02)
+
+
+def test_central_difference_agrees_with_drakes_linearize():
+    """A Diagram Drake can convert to AutoDiffXd: a damped pendulum on a revolute spring."""
+    b = DiagramBuilder()
+    plant, _ = AddMultibodyPlantSceneGraph(b, 0.0)
+    body = plant.AddRigidBody("bob", SpatialInertia.SolidBoxWithMass(50.0, 1.0, 0.2, 0.2))
+    j = plant.AddJoint(RevoluteJoint("pin", plant.world_frame(), body.body_frame(),
+                                     [0, 1, 0], damping=30.0))
+    plant.AddForceElement(RevoluteSpring(j, 0.3, 4000.0))
+    plant.Finalize()
+    d = b.Build()
+    ctx = d.CreateDefaultContext()
+    # The pendulum's equilibrium: spring moment balances gravity (bob at its origin: none).
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(ctx), [0.3])
+    A_ad = np.array(Linearize(d, ctx).A())
+    A_fd, _, err = central_difference(d, ctx)
+    np.testing.assert_allclose(A_fd, A_ad, rtol=1e-7, atol=1e-7)
+    assert err < 1e-6
+    # Our dispatcher takes the autodiff route here, and central differences for the
+    # launch Diagram (Python force systems).
+    assert linearize(d, ctx).method == "autodiff"
+
+
+def test_stability_map_on_a_dask_cluster():
+    s = make_scenario()
+    rows = stability_map(s, [7.0, 25.0], [None], [52.26], workers=2)
+    by_h = {r["hinge_height"]: r for r in rows}
+    assert by_h[7.0]["converged"] and by_h[7.0]["stable"]
+    assert by_h[7.0]["equilibrium_angle_deg"] == pytest.approx(21.709, abs=1e-3)
+    # 25 m up the pontoon cannot reach the water: the ramp hangs on its 36° stop.
+    assert by_h[25.0]["on_stop"] and by_h[25.0]["pontoon"] == "dry"
+    assert by_h[25.0]["equilibrium_angle_deg"] > 36.0
+
+
+def test_cli_stability_report(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from tests.conftest import SCENARIO1
+
+    p = subprocess.run([sys.executable, "-m", "drake_launch.cli", "stability", str(SCENARIO1),
+                        "--station", "0.5", "--out", str(tmp_path)], capture_output=True,
+                       text=True)
+    assert p.returncode == 0, p.stderr
+    rep = json.loads((tmp_path / "stability.json").read_text())
+    for key in ("equilibrium_angle_deg", "restoring_moment_slope", "pitch_period",
+                "pitch_damping_ratio", "eigenvalues", "modes", "stable", "on_stop", "pontoon"):
+        assert key in rep
+    assert len(rep["eigenvalues"]) >= 7  # 14 states, complex pairs listed once
+    bad = subprocess.run([sys.executable, "-m", "drake_launch.cli", "stability",
+                          str(SCENARIO1), "--map", "--hinge-heights", "x:y"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
