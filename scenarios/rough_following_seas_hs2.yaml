@@ -17,7 +17,7 @@ initial:
   ramp_angle_deg: 26.0
   module:
     placement: on_ramp
-    station: 0.0
+    station: 0.2             # trailing end 0.2 m past the hinge: clear of the deck edge
     release_time: 12.0
 effects:
   waves: true

@@ -19,7 +19,12 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.plant.ports import ForceList, declare_pose_inputs, declare_spatial_force_output
+from drake_launch.plant.ports import (
+    ForceList,
+    cross3,
+    declare_pose_inputs,
+    declare_spatial_force_output,
+)
 
 
 class ReleaseHook(LeafSystem):
@@ -55,8 +60,8 @@ class ReleaseHook(LeafSystem):
         p_h = Rm @ self.p_MH + pm
         p_a = Rc @ self.p_CA + pc
         x_c = Rc[:, 0]
-        v_h = Vm.translational() + np.cross(Vm.rotational(), p_h - pm)
-        v_a = Vc.translational() + np.cross(Vc.rotational(), p_h - pc)
+        v_h = Vm.translational() + cross3(Vm.rotational(), p_h - pm)
+        v_a = Vc.translational() + cross3(Vc.rotational(), p_h - pc)
         delta = (p_h - p_a) @ x_c
         ddelta = (v_h - v_a) @ x_c
         T = max(0.0, self.k * delta + self.c * ddelta)
@@ -71,8 +76,8 @@ class ReleaseHook(LeafSystem):
             output.set_value([])
             return
         output.set_value(self._out.make([
-            (self.module_index, f, np.cross(p_h - pm, f)),
-            (self.carrier_index, -f, np.cross(p_h - pc, -f))]))
+            (self.module_index, f, cross3(p_h - pm, f)),
+            (self.carrier_index, -f, cross3(p_h - pc, -f))]))
 
     @staticmethod
     def AddToBuilder(builder, plant, module, carrier, p_MH_M, p_CA_C, release_time, k, c):

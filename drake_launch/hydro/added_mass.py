@@ -48,6 +48,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_launch.plant.ports import cross3
 from drake_launch.waves.field import WaveSnapshot
 
 
@@ -68,7 +69,7 @@ def kirchhoff_bias(A: np.ndarray, V: np.ndarray) -> np.ndarray:
     """C_A(V) V = [ω × h_r + v × h_t; ω × h_t] with h = A V (body frame, [rot; trans])."""
     h = A @ V
     w, v = V[:3], V[3:]
-    return np.concatenate([np.cross(w, h[:3]) + np.cross(v, h[3:]), np.cross(w, h[3:])])
+    return np.concatenate([cross3(w, h[:3]) + cross3(v, h[3:]), cross3(w, h[3:])])
 
 
 @njit(cache=True)
@@ -242,7 +243,7 @@ class AddedMass(LeafSystem):
                     if P[n].any():
                         R = plant.EvalBodyPoseInWorld(ctx, self._body(bodies[n])) \
                             .rotation().matrix()
-                        W[n, :3] += np.cross(R @ P[n], W[n, 3:])
+                        W[n, :3] += cross3(R @ P[n], W[n, 3:])
             per_body = {}
             for n, i in enumerate(bodies):
                 per_body[i] = per_body[i] + W[n] if i in per_body else W[n]

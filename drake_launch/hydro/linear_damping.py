@@ -13,7 +13,12 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.plant.ports import ForceList, declare_pose_inputs, declare_spatial_force_output
+from drake_launch.plant.ports import (
+    ForceList,
+    cross3,
+    declare_pose_inputs,
+    declare_spatial_force_output,
+)
 
 
 class LinearDamping(LeafSystem):
@@ -50,9 +55,9 @@ class LinearDamping(LeafSystem):
         V = self._vels.Eval(context)[self.body_index]
         r = X.rotation().matrix() @ self.p_com
         w = V.rotational()
-        v_cm = V.translational() + np.cross(w, r)
+        v_cm = V.translational() + cross3(w, r)
         f = -self.c_t * v_cm
-        m = -self.c_r * w + np.cross(r, f)
+        m = -self.c_r * w + cross3(r, f)
         output.set_value(self._out.make([(self.body_index, f, m)]))
 
     @staticmethod

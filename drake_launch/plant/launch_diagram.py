@@ -126,6 +126,10 @@ class LaunchDiagram:
         return math.radians(self.scenario.ramp.lock_angle_deg)
 
 
+#: Natural frequency of the module held on its hook (critically damped).
+HOOK_HZ = 5.0
+
+
 def wave_field_for(s: Scenario) -> WaveField:
     """The scenario's sea (`waves/sea_states.py`); still water unless `effects.waves`."""
     env = s.environment
@@ -296,7 +300,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
             X_WC = X_WC @ RigidTransform(RotationMatrix.MakeYRotation(math.radians(theta)),
                                          np.zeros(3))
         p_CA = X_WC.inverse().multiply(initial_module_pose(s, layout).multiply(p_MH))
-        wn = 2 * math.pi * 5.0
+        wn = 2 * math.pi * HOOK_HZ
         # Pre-stretch the wire by the along-slope weight so that the module starts at rest
         # (friction is regularised to zero at rest): anchor up-slope by M g sin θ / k.
         theta = math.atan2(-X_WC.rotation().matrix()[2, 0], X_WC.rotation().matrix()[0, 0])

@@ -26,6 +26,7 @@ import math
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 
+from drake_launch.plant.ports import cross3
 from drake_launch.ship.rao import RaoTable
 from drake_launch.waves.field import WaveField
 
@@ -80,6 +81,8 @@ class ShipMotion:
         Te = 2 * math.pi / np.maximum(np.abs(self.we), 1e-9)
         self.H = rao(Te, rel) * O_TO_S  # (n, 6) in S axes
         self.a = field.amplitude
+        self.aH = self.a[:, None] * self.H
+        self.we_powers = np.stack([np.ones_like(self.we), 1j * self.we, -(self.we**2)])
 
     def dof(self, t: float):
         """(x, ẋ, ẍ) (6,) each: surge, sway, heave [m], roll, pitch, yaw [rad] in S axes
@@ -88,10 +91,8 @@ class ShipMotion:
             z = np.zeros(6)
             return z, z.copy(), z.copy()
         r, rd, rdd = ramp_derivatives(self.field, t)
-        e = self.a * np.exp(1j * (self.we * t - self.psi))  # (n,)
-        f = (e[:, None] * self.H).sum(axis=0)
-        fd = ((1j * self.we * e)[:, None] * self.H).sum(axis=0)
-        fdd = ((-(self.we**2) * e)[:, None] * self.H).sum(axis=0)
+        e = np.exp(1j * (self.we * t - self.psi))  # (n,)
+        f, fd, fdd = (self.we_powers * e) @ self.aH  # Σ (1, iω, −ω²) e a H
         x = r * f.real
         xd = rd * f.real + r * fd.real
         xdd = rdd * f.real + 2 * rd * fd.real + r * fdd.real
@@ -111,8 +112,8 @@ class ShipMotion:
         a_R = self.R_WS0 @ xdd[:3]
         r = R @ self.p_SR
         p_So = p_R - r
-        v_So = v_R - np.cross(w, r)
-        a_So = a_R - np.cross(alpha, r) - np.cross(w, np.cross(w, r))
+        v_So = v_R - cross3(w, r)
+        a_So = a_R - cross3(alpha, r) - cross3(w, cross3(w, r))
         X = RigidTransform(pydrake_rotation(R), p_So)
         return X, np.concatenate([w, v_So]), np.concatenate([alpha, a_So])
 

@@ -132,18 +132,22 @@ def _columns(ld, t, X, A, diag) -> tuple[dict, dict]:
     for name in ("module", "pontoon", "ramp_structure"):
         cols[f"{name}_wetted_area"] = (wetted[:, hull_names.index(name)]
                                        if name in hull_names else np.zeros(n))
-    am = diag.get("added_mass")
     k = hull_names.index("module") if "module" in hull_names else None
+
+    def module_entry(name, j):
+        """Entry j of the module's 6-block of a per-hull diagnostic, zeros if absent."""
+        W = diag.get(name)
+        if W is None or k is None or W.shape[1] <= 6 * k + j:
+            return np.zeros(n)
+        return W[:, 6 * k + j]
+
     for label, idx in (("module_added_mass_x_M", 3), ("module_added_mass_y_M", 4),
                        ("module_added_mass_z_M", 5), ("module_added_inertia_y_M", 1)):
-        cols[label] = am[:, 6 * k + idx] if (am is not None and k is not None) \
-            else np.zeros(n)
+        cols[label] = module_entry("added_mass", idx)
     for key, label in (("hydrostatics_wrenches", "hydrostatic"), ("panel_drag_wrenches", "drag"),
                        ("slamming_wrench", "slamming")):
-        W = diag.get(key)
         for j, ax in enumerate("xyz"):
-            cols[f"module_{label}_force_{ax}"] = W[:, 6 * k + 3 + j] \
-                if (W is not None and k is not None) else np.zeros(n)
+            cols[f"module_{label}_force_{ax}"] = module_entry(key, 3 + j)
     rate = diag.get("wetted_area_rate")
     cols["module_wetted_area_rate"] = rate[:, k] if (rate is not None and k is not None) \
         else np.zeros(n)
@@ -222,17 +226,22 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
         last_contact_end, still_on_ramp = None, True
     else:
         last_contact_end, still_on_ramp = float(ts[idx[-1] + 1]), False
-    a_com = sx["a_com"]
+    # Peaks of the launch: from the module's release on (a held module's start-up and the
+    # growing sea before it are not the launch).
+    t_rel = s.initial.module.release_time if module is not None else 0.0
+    w = ts >= min(t_rel, ts[-1])
+    tw = ts[w]
+    a_com = sx["a_com"][w]
 
     def acc_entry(v, tt):
         return {"value_m_s2": v, "value_g": v / g, "time": tt}
 
-    ax_pk, ax_t = _peak(ts, a_com[:, 0])
-    az_pk, az_t = _peak(ts, a_com[:, 2])
-    am_pk, am_t = _peak(ts, np.linalg.norm(a_com, axis=1))
-    ey_pk, ey_t = _peak(ts, sx["alpha"][:, 1])
-    sf_pk, sf_t = _peak(ts, np.linalg.norm(sx["spec_M"], axis=1))
-    cf_pk, cf_t = _peak(ts, scols["contact_force"])
+    ax_pk, ax_t = _peak(tw, a_com[:, 0])
+    az_pk, az_t = _peak(tw, a_com[:, 2])
+    am_pk, am_t = _peak(tw, np.linalg.norm(a_com, axis=1))
+    ey_pk, ey_t = _peak(tw, sx["alpha"][w][:, 1])
+    sf_pk, sf_t = _peak(tw, np.linalg.norm(sx["spec_M"][w], axis=1))
+    cf_pk, cf_t = _peak(tw, scols["contact_force"][w])
     ra_i = int(np.argmax(sx["ramp_angle"]))
     entry = _first_time(ts, scols["module_wetted_area"] > 0.0) if module is not None else None
     entry_v = entry_rel = None
@@ -245,6 +254,8 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
         "duration": float(ts[-1]),
         "last_ramp_contact_end_time": last_contact_end,
         "module_still_on_ramp_at_end": still_on_ramp,
+        "release_time": t_rel,
+        "peaks_from_time": float(tw[0]),
         "water_entry_time": entry,
         "module_velocity_at_water_entry": entry_v,
         "module_velocity_relative_to_water_at_entry": entry_rel,
