@@ -126,16 +126,21 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
         guess["m"] = np.array([X_RM.translation()[0], X_RM.translation()[2], 0.0])
 
     def module_at(theta):
+        """The module's (s, n, φ) in equilibrium on the ramp at θ, or None if not found."""
         if not has_module:
             return np.zeros(0)
         sol = root(lambda m: _residual(ld, context, np.r_[theta, m])[1:], guess["m"],
                    method="hybr", options=dict(xtol=1e-13, maxfev=200))
         if np.max(np.abs(_residual(ld, context, np.r_[theta, sol.x])[1:])) < 1e-6:
             guess["m"] = sol.x
-        return sol.x
+            return sol.x
+        return None
 
     def hinge(theta):
-        return _residual(ld, context, np.r_[theta, module_at(theta)])[0]
+        m = module_at(theta)
+        if m is None:
+            return math.nan
+        return _residual(ld, context, np.r_[theta, m])[0]
 
     lo = math.radians(s.ramp.min_angle_deg - 3.0)
     hi = math.radians(s.ramp.max_angle_deg + 3.0)
@@ -148,15 +153,24 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
     roots = []
     for i in range(grid.size - 1):
         a, b = values[i], values[i + 1]
+        if not (np.isfinite(a) and np.isfinite(b)):
+            continue  # the module found no rest there
         if a == 0.0 or a * b < 0.0:
-            r = grid[i] if a == 0.0 else brentq(hinge, grid[i], grid[i + 1], xtol=1e-13)
+            try:
+                r = grid[i] if a == 0.0 else brentq(hinge, grid[i], grid[i + 1], xtol=1e-13)
+            except ValueError:  # the module's rest jumped between the ends: no clean root
+                continue
             roots.append((r, a > b))  # stable when the acceleration falls through zero
     stable_roots = [r for r, st in roots if st] or [r for r, _ in roots]
     if not stable_roots:
-        theta = grid[int(np.argmin(np.abs(values)))]
+        finite = np.where(np.isfinite(values), np.abs(values), np.inf)
+        theta = grid[int(np.argmin(finite))]
     else:
         theta = min(stable_roots, key=lambda r: abs(r - theta0))
-    u = np.r_[theta, module_at(theta)]
+    m = module_at(theta)
+    if m is None:
+        m = guess["m"]
+    u = np.r_[theta, m]
     res = _residual(ld, context, u)
     err = float(np.max(np.abs(res)))
     module = tuple(u[1:]) if has_module else None

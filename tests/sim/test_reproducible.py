@@ -15,3 +15,16 @@ def test_two_runs_are_identical():
     assert a.columns.keys() == b.columns.keys()
     for k in a.columns:
         np.testing.assert_array_equal(a.columns[k], b.columns[k], err_msg=k)
+
+
+def test_rough_sea_same_seed_same_run_other_seed_other_run():
+    from tests.conftest import REPO
+
+    path = REPO / "scenarios" / "rough_head_seas_hs3.yaml"
+    over = ["simulation.duration=3.0", "waves.ramp_time=1.0", "initial.module.release_time=2.0"]
+    a = run_launch(load_scenario(path, over))
+    b = run_launch(load_scenario(path, over))
+    c = run_launch(load_scenario(path, over + ["seed=99"]))
+    for k in ("module_z", "ramp_angle_deg", "wave_elevation_ramp_end"):
+        np.testing.assert_array_equal(a.columns[k], b.columns[k], err_msg=k)
+    assert np.max(np.abs(a["wave_elevation_ramp_end"] - c["wave_elevation_ramp_end"])) > 0.05
