@@ -52,3 +52,10 @@ def Ry(theta: float) -> np.ndarray:
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261212)
+
+
+def fit_sinusoid(t, y, w):
+    """Amplitude and phase lag φ of y ≈ A cos(w t − φ) + c (linear least squares)."""
+    M = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
+    c, s, _ = np.linalg.lstsq(M, y, rcond=None)[0]
+    return math.hypot(c, s), math.atan2(s, c)

@@ -41,6 +41,25 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
+def _two_panels(t, top, top_label, bottom, bottom_label, title) -> bytes:
+    """Figs. 7 and 8: two linear components above, one angular component below."""
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for label, y in top:
+        axs[0].plot(t, y, label=label)
+    axs[0].set_ylabel(top_label)
+    axs[1].plot(t, bottom[1], color="tab:green", label=bottom[0])
+    axs[1].set_ylabel(bottom_label)
+    axs[1].set_xlabel("time [s]")
+    for ax in axs:
+        ax.legend()
+        ax.grid(alpha=0.3)
+    axs[0].set_title(title)
+    fig.tight_layout()
+    return _png(fig)
+
+
 def render_figures(result) -> dict[str, bytes]:
     import matplotlib
 
@@ -112,35 +131,12 @@ def render_figures(result) -> dict[str, bytes]:
     fig.tight_layout()
     out["fig6_outlines.png"] = _png(fig)
 
-    # Fig. 7
-    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    axs[0].plot(t, c["module_ax"], label="a_x")
-    axs[0].plot(t, c["module_az"], label="a_z")
-    axs[0].set_ylabel("acceleration [m/s²]")
-    axs[0].legend()
-    axs[0].grid(alpha=0.3)
-    axs[1].plot(t, c["module_alpha_y"], color="tab:green", label="ε_y")
-    axs[1].set_ylabel("angular acceleration [rad/s²]")
-    axs[1].set_xlabel("time [s]")
-    axs[1].legend()
-    axs[1].grid(alpha=0.3)
-    axs[0].set_title(f"Fig. 7 - module accelerations at the centre of mass ({s.name})")
-    fig.tight_layout()
-    out["fig7_accelerations.png"] = _png(fig)
-
-    # Fig. 8
-    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    axs[0].plot(t, c["module_vx"], label="v_x")
-    axs[0].plot(t, c["module_vz"], label="v_z")
-    axs[0].set_ylabel("velocity [m/s]")
-    axs[0].legend()
-    axs[0].grid(alpha=0.3)
-    axs[1].plot(t, c["module_wy"], color="tab:green", label="ω_y")
-    axs[1].set_ylabel("angular velocity [rad/s]")
-    axs[1].set_xlabel("time [s]")
-    axs[1].legend()
-    axs[1].grid(alpha=0.3)
-    axs[0].set_title(f"Fig. 8 - module velocities of the centre of mass ({s.name})")
-    fig.tight_layout()
-    out["fig8_velocities.png"] = _png(fig)
+    out["fig7_accelerations.png"] = _two_panels(
+        t, [("a_x", c["module_ax"]), ("a_z", c["module_az"])], "acceleration [m/s²]",
+        ("ε_y", c["module_alpha_y"]), "angular acceleration [rad/s²]",
+        f"Fig. 7 - module accelerations at the centre of mass ({s.name})")
+    out["fig8_velocities.png"] = _two_panels(
+        t, [("v_x", c["module_vx"]), ("v_z", c["module_vz"])], "velocity [m/s]",
+        ("ω_y", c["module_wy"]), "angular velocity [rad/s]",
+        f"Fig. 8 - module velocities of the centre of mass ({s.name})")
     return out

@@ -23,14 +23,13 @@ bilinearly in direction and period; outside the period range the end values are 
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 
 from drake_launch.errors import ScenarioError
+from drake_launch.scenario.tables import read_csv_table
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: Sign of each motion when the ship is mirrored port/starboard.
@@ -75,19 +74,12 @@ class RaoTable:
 
 def read_rao_table(path, key: str = "ship.rao_table") -> RaoTable:
     """Read an OrcaFlex/AVEVA-style RAO table (module docstring); errors name the file."""
-    p = Path(path)
-    if not p.is_file():
-        raise ScenarioError(str(p), key, "RAO table not found")
-    with open(p, newline="") as f:
-        lines = [ln for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    reader = csv.DictReader(lines)
-    cols = reader.fieldnames or []
+    p, rows, cols = read_csv_table(path, key, "RAO table")
     need = {"direction_deg"} | {f"{d}_amp" for d in DOFS} | {f"{d}_phase_deg" for d in DOFS}
     per = [c for c in ("period_s", "frequency_rad_s", "frequency_hz") if c in cols]
     if not need <= set(cols) or not per:
         missing = sorted(need - set(cols)) + ([] if per else ["period_s"])
         raise ScenarioError(str(p), key, "RAO table lacks the columns " + ", ".join(missing))
-    rows = list(reader)
     try:
         dirs = np.array([float(r["direction_deg"]) % 360.0 for r in rows])
         if per[0] == "period_s":

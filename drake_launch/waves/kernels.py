@@ -180,14 +180,16 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
 
 
 @njit(cache=True, fastmath=FAST)
-def water_velocity(P, a, w, k, kx, ky, phase, t, h):
-    """Water velocity (n, 3) [m/s] at points P (n, 3), Wheeler-stretched (points above the
-    surface get the surface velocity); the velocity part of `surface_kinematics`."""
+def _water_motion(P, a, w, k, kx, ky, phase, t, h, rate):
+    """Water velocity (rate = 0) or its local time derivative ∂u/∂t (rate = 1) at points
+    P (n, 3), Wheeler-stretched (points above the surface get the surface values). With
+    θ = k·x − ωt + φ: u_h = Σ a ω F_c cos θ e_β, w = Σ a ω F_s sin θ, and ∂/∂t brings
+    ω sin θ for cos θ and −ω cos θ for sin θ."""
     n = P.shape[0]
     m = a.shape[0]
-    u = np.zeros((n, 3))
+    out = np.zeros((n, 3))
     c0 = phase - w * t
-    aw = a * w
+    amp = a * w if rate == 0 else a * w * w
     kk = np.where(k > 0, k, 1.0)
     ekx = kx / kk
     eky = ky / kk
@@ -202,52 +204,29 @@ def water_velocity(P, a, w, k, kx, ky, phase, t, h):
             S[j] = s
             s0 += a[j] * c
         zs = _stretch(z, s0, h)
+        H = C if rate == 0 else S  # the horizontal components' phase factor
+        V = S if rate == 0 else C  # the vertical one's (with the sign below)
+        sign_v = 1.0 if rate == 0 else -1.0
         ux = 0.0
         uy = 0.0
         uz = 0.0
         for j in range(m):
             _, fc, fs = _profiles(k[j], zs, h)
-            ux += aw[j] * fc * C[j] * ekx[j]
-            uy += aw[j] * fc * C[j] * eky[j]
-            uz += aw[j] * fs * S[j]
-        u[i, 0] = ux
-        u[i, 1] = uy
-        u[i, 2] = uz
-    return u
-
-
-@njit(cache=True, fastmath=FAST)
-def water_acceleration(P, a, w, k, kx, ky, phase, t, h):
-    """Local water acceleration ∂u/∂t (n, 3) [m/s²] at points P (n, 3) (linear theory:
-    u ∝ cos θ, θ = k·x − ωt + φ, so ∂/∂t brings ω sin θ), Wheeler-stretched."""
-    n = P.shape[0]
-    m = a.shape[0]
-    out = np.zeros((n, 3))
-    c0 = phase - w * t
-    aw2 = a * w * w
-    kk = np.where(k > 0, k, 1.0)
-    ekx = kx / kk
-    eky = ky / kk
-    C = np.empty(m)
-    S = np.empty(m)
-    for i in range(n):
-        x, y, z = P[i, 0], P[i, 1], P[i, 2]
-        s0 = 0.0
-        for j in range(m):
-            s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
-            C[j] = c
-            S[j] = s
-            s0 += a[j] * c
-        zs = _stretch(z, s0, h)
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        for j in range(m):
-            _, fc, fs = _profiles(k[j], zs, h)
-            ax += aw2[j] * fc * S[j] * ekx[j]
-            ay += aw2[j] * fc * S[j] * eky[j]
-            az -= aw2[j] * fs * C[j]
-        out[i, 0] = ax
-        out[i, 1] = ay
-        out[i, 2] = az
+            ux += amp[j] * fc * H[j] * ekx[j]
+            uy += amp[j] * fc * H[j] * eky[j]
+            uz += sign_v * amp[j] * fs * V[j]
+        out[i, 0] = ux
+        out[i, 1] = uy
+        out[i, 2] = uz
     return out
+
+
+def water_velocity(P, a, w, k, kx, ky, phase, t, h):
+    """Water velocity (n, 3) [m/s] at points P (n, 3) (the velocity of
+    `surface_kinematics`, alone)."""
+    return _water_motion(P, a, w, k, kx, ky, phase, t, h, 0)
+
+
+def water_acceleration(P, a, w, k, kx, ky, phase, t, h):
+    """Local water acceleration ∂u/∂t (n, 3) [m/s²] at points P (n, 3)."""
+    return _water_motion(P, a, w, k, kx, ky, phase, t, h, 1)

@@ -20,13 +20,12 @@ phases and jitter.
 
 from __future__ import annotations
 
-import csv
 import math
-from pathlib import Path
 
 import numpy as np
 
 from drake_launch.errors import ScenarioError
+from drake_launch.scenario.tables import read_csv_table
 
 
 def _fine_spectrum(kind: str, hs: float, tp: float, gamma: float):
@@ -95,21 +94,11 @@ def spectrum_components(kind, hs, tp, gamma, direction_deg, spreading_s, n_compo
     return a, 2 * math.pi * freq, phase, beta
 
 
-def _read_rows(path: Path, key: str):
-    p = Path(path)
-    if not p.is_file():
-        raise ScenarioError(str(p), key, "file not found")
-    with open(p, newline="") as f:
-        lines = [ln for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    reader = csv.DictReader(lines)
-    return p, list(reader), reader.fieldnames or []
-
-
 def table_components(path, key="waves.table"):
     """Components from a CSV table with columns `amplitude_m`, `period_s` or
     `frequency_hz`, `phase_deg` and `direction_deg` (travel direction in W, CONVENTIONS.md;
     phase φ of ζ = a cos(k·x − ωt + φ))."""
-    p, rows, cols = _read_rows(path, key)
+    p, rows, cols = read_csv_table(path, key)
     need = {"amplitude_m", "phase_deg", "direction_deg"}
     if not need <= set(cols) or not ({"period_s", "frequency_hz"} & set(cols)):
         raise ScenarioError(str(p), key, "a component table needs the columns amplitude_m, "
@@ -137,7 +126,7 @@ def record_components(path, direction_deg: float, max_components: int, key="wave
     transform, the mean removed, the largest `max_components` harmonics kept, all
     travelling in `direction_deg`. At x = 0 the sum reproduces the record (periodically
     extended) up to the dropped harmonics."""
-    p, rows, cols = _read_rows(path, key)
+    p, rows, cols = read_csv_table(path, key)
     if not {"time_s", "elevation_m"} <= set(cols):
         raise ScenarioError(str(p), key, "an elevation record needs the columns time_s, "
                             "elevation_m; found " + ", ".join(cols))

@@ -10,13 +10,7 @@ import pytest
 
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
-
-
-def fit_amplitude(t, y, w):
-    M = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
-    c, s, _ = np.linalg.lstsq(M, y, rcond=None)[0]
-    return math.hypot(c, s), math.atan2(s, c)
+from tests.conftest import fit_sinusoid, make_scenario
 
 
 def test_small_light_body_follows_a_long_wave():
@@ -37,8 +31,8 @@ def test_small_light_body_follows_a_long_wave():
     # The surface at the body's (slowly drifting) position, from the wave field itself.
     zeta = np.array([ld.wave_field.elevation(np.array([[x, y, 0.0]]), tt)[0]
                      for x, y, tt in zip(r["module_x"], r["module_y"], t, strict=True)])
-    amp_body, ph_body = fit_amplitude(t[late], r["module_z"][late], w)
-    amp_wave, ph_wave = fit_amplitude(t[late], zeta[late], w)
+    amp_body, ph_body = fit_sinusoid(t[late], r["module_z"][late], w)
+    amp_wave, ph_wave = fit_sinusoid(t[late], zeta[late], w)
     # Quasi-static: (ω_n/ω)² ≈ 200, so the response is 1 to within 1 %; 2 % allowed for
     # the drift of the body along the wave.
     assert amp_body / amp_wave == pytest.approx(1.0, abs=0.02)

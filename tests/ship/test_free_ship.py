@@ -10,7 +10,7 @@ import pytest
 
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
+from tests.conftest import fit_sinusoid, make_scenario
 
 
 def free_ship(*extra):
@@ -44,9 +44,7 @@ def test_free_ship_heaves_with_a_long_wave():
     # Heave of the centre of mass: the hinge at the transom also feels the pitch.
     com = ld.bodies["ship"].default_com()
     z = np.array([X[:3, :3] @ com + X[:3, 3] for X in r.poses["ship"]])[:, 2]
-    M = np.column_stack([np.cos(w * t[late]), np.sin(w * t[late]), np.ones(late.sum())])
-    c, sn, _ = np.linalg.lstsq(M, z[late], rcond=None)[0]
-    amp = math.hypot(c, sn)
+    amp, _ = fit_sinusoid(t[late], z[late], w)
     # The surface at the ship's centre (it drifts little): amplitude H/2; a stiff body
     # (heave period ~ 6 s) in a 30 s wave follows it to within (6/30)² ≈ 4 %.
     assert amp == pytest.approx(H / 2, rel=0.04)

@@ -13,7 +13,7 @@ from drake_launch.errors import ScenarioError
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.ship.rao import read_rao_table
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
+from tests.conftest import fit_sinusoid, make_scenario
 
 # A made-up table: 2 directions x 2 periods, vessel axes (x forward, y port, z up).
 ROWS = {  # (direction, period): {dof: (amp, phase_deg)}
@@ -47,13 +47,6 @@ def expected(dof, direction, T):
     return (1 - w) * H[0] + w * H[1]
 
 
-def fit(t, y, w):
-    """Amplitude and phase lag φ of y ≈ A cos(w t − φ) + c (least squares)."""
-    M = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
-    c, s, _ = np.linalg.lstsq(M, y, rcond=None)[0]
-    return math.hypot(c, s), math.atan2(s, c)
-
-
 def rao_scenario(table, *extra):
     return make_scenario(
         "ship.motion=rao", f"ship.rao_table={table}", "ship.rao_origin=[0, 0, 0]",
@@ -84,7 +77,7 @@ def test_hinge_follows_the_table_in_head_seas(tmp_path, speed, T):
     for y, dof, sign in ((heave, "heave", 1.0), (surge_S, "surge", -1.0),
                          (pitch_S, "pitch", -1.0)):
         H = sign * expected(dof, 180, Te) * (math.pi / 180 if dof == "pitch" else 1.0)
-        amp, lag = fit(t, y, we)
+        amp, lag = fit_sinusoid(t, y, we)
         assert amp == pytest.approx(a * abs(H), rel=0.01), dof
         # Phase lag behind the crest, to 1 degree.
         d = (lag - (-np.angle(H))) % (2 * math.pi)
