@@ -43,18 +43,21 @@ class RampStop(LeafSystem):
     """
 
     def __init__(self, state_size, q_index, v_index, ramp_index, ship_index,
-                 lower, upper, k, c):
+                 lower, upper, k, c, fixed_axis_W=None):
         """Args:
             state_size: nq + nv of the plant.
             q_index, v_index: the hinge's position and velocity entries in [q; v].
             ramp_index, ship_index: BodyIndex (int) of ramp and ship.
             lower, upper: θ_min, θ_max [rad]; k [N m/rad], c [N m s/rad]: stop law.
+            fixed_axis_W: the hinge axis in W when the ship cannot move (then the poses
+                are not read).
         """
         super().__init__()
         self.q_index, self.v_index = q_index, v_index
         self.ramp_index, self.ship_index = ramp_index, ship_index
         self.lower, self.upper, self.k, self.c = lower, upper, k, c
         self._out = ForceList([ramp_index, ship_index])
+        self._axis = None if fixed_axis_W is None else np.asarray(fixed_axis_W, float)
         self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
@@ -74,7 +77,8 @@ class RampStop(LeafSystem):
         if tau == 0.0:
             output.set_value([])
             return
-        axis_W = self._poses.Eval(context)[self.ship_index].rotation().matrix()[:, 1]
+        axis_W = self._axis if self._axis is not None else \
+            self._poses.Eval(context)[self.ship_index].rotation().matrix()[:, 1]
         m = tau * axis_W
         output.set_value(self._out.make([(self.ramp_index, np.zeros(3), m),
                                          (self.ship_index, np.zeros(3), -m)]))
@@ -83,13 +87,14 @@ class RampStop(LeafSystem):
         output.SetAtIndex(0, self._torque(context))
 
     @staticmethod
-    def AddToBuilder(builder, plant, hinge, ramp_index, ship_index, lower, upper, k, c):
+    def AddToBuilder(builder, plant, hinge, ramp_index, ship_index, lower, upper, k, c,
+                     fixed_axis_W=None):
         """Wire a stop on the revolute joint ``hinge`` of ``plant``."""
         sys = builder.AddNamedSystem(
             "ramp_stop",
             RampStop(plant.num_multibody_states(), hinge.position_start(),
                      plant.num_positions() + hinge.velocity_start(), ramp_index, ship_index,
-                     lower, upper, k, c),
+                     lower, upper, k, c, fixed_axis_W),
         )
         builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
         builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))

@@ -5,7 +5,8 @@ override) about its body's centre of mass Bcm, in body axes, at its reference st
 (`reference.py`); at any instant it is scaled by the wetted area, A_k = A0_k S_k / S0_k
 (eq. 18).
 
-Why a system of its own and not a force fed back from the acceleration: `SpatialInertia`
+(τ_rigid = τ_g + τ_F − C v − D v includes the joints' damping D, which the plant applies
+itself.) Why a system of its own and not a force fed back from the acceleration: `SpatialInertia`
 cannot hold an anisotropic 6×6 added mass, and −A·a from a lagged acceleration is unstable
 once A is comparable to the body's mass. Instead, with the plant's mass matrix M(q), bias
 C(q, v) v, gravity τ_g and the generalized force τ_F of every other applied force (the
@@ -45,7 +46,7 @@ import numpy as np
 from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable
+from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable, JointIndex
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.plant.ports import cross3
@@ -187,6 +188,14 @@ class AddedMass(LeafSystem):
         self._world = plant.world_frame()
         self._frames = {}
         self._zero = np.zeros(3)
+        # Joint damping (the plant applies it itself): it must enter the solve too, or it
+        # would act on the rigid inertia alone. D v with D diagonal over the velocities.
+        self._damping = np.zeros(nv)
+        for i in range(plant.num_joints()):
+            j = plant.get_joint(JointIndex(i))
+            if j.num_velocities() > 0:
+                self._damping[j.velocity_start():j.velocity_start() + j.num_velocities()] = \
+                    j.default_damping_vector()
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
         self._A0 = np.array([h.A0 for h in self.hulls], float).reshape(-1, 6, 6)
 
@@ -223,7 +232,8 @@ class AddedMass(LeafSystem):
         plant.SetPositionsAndVelocities(ctx, x)
         v = np.asarray(x[plant.num_positions():], float)
         M = plant.CalcMassMatrix(ctx)
-        tau_rigid = plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
+        tau_rigid = (plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
+                     - self._damping * v)
         kV = JacobianWrtVariable.kV
         J_Bo = {}
 

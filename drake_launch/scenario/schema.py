@@ -332,7 +332,7 @@ class SimulationConfig:
                         doc="Drake integration scheme (SimulatorConfig)")
     accuracy: float = P(1e-3, 1e-12, 1.0, "integrator accuracy (error-controlled schemes)",
                         lo_open=True)
-    max_step: float = P(0.05, 1e-7, 10.0, "largest step (error control picks smaller ones "
+    max_step: float = P(0.1, 1e-7, 10.0, "largest step (error control picks smaller ones "
                         "where the motion needs them)", "s", lo_open=True)
     use_error_control: bool = P(True, doc="error control (false: fixed max_step)")
     sample_rate: float = P(100.0, 1.0, 1e5, "output sampling rate", "Hz", lo_open=True)

@@ -10,12 +10,14 @@ its pitch φ relative to the ramp; the equations are the hinge acceleration and 
 module's ω̇_y, v̇_x, v̇_z.
 
 The hinge moment can be flat (a fully immersed or a dry pontoon) and is stiff at the
-stops, so θ is not left to a Newton step: the hinge acceleration is scanned over the stop
-range widened by 3° on each side (the stops' springs make an equilibrium there when the
-ramp rests on one), every sign change is bracketed and refined with scipy's `brentq`, and
-the module's three unknowns are solved at each θ with `root` (hybrid Powell), from the
-last solution. Equilibria where the hinge acceleration falls through zero are stable in
-the static sense; the one nearest the scenario's initial angle is returned, all are listed.
+stops, so θ is not left to a Newton step: the hinge acceleration is scanned over the
+stop range widened by 3° on each side (the stops' springs make an equilibrium there when
+the ramp rests on one), every sign change is bracketed and refined with scipy's
+`brentq`, and the module's three unknowns are solved at each θ with `root` (hybrid
+Powell), continued from the neighbouring angle in two monotone sweeps outwards from the
+initial angle. Equilibria where the hinge acceleration falls through zero are stable in
+the static sense; the one nearest the scenario's initial angle is returned, all are
+listed.
 """
 
 from __future__ import annotations
@@ -118,62 +120,72 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
     context = ld.create_context()
     theta0 = math.radians(s.initial.ramp_angle_deg)
     has_module = "module" in ld.bodies
-    guess = {"m": None}
+    guess = {"m": np.zeros(0)}
     if has_module:
         pc = ld.plant_context(context)
         X_RM = (ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["ramp"]).inverse()
                 @ ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]))
         guess["m"] = np.array([X_RM.translation()[0], X_RM.translation()[2], 0.0])
 
-    def module_at(theta):
-        """The module's (s, n, φ) in equilibrium on the ramp at θ, or None if not found."""
+    def module_at(theta, m0):
+        """The module's (s, n, φ) in equilibrium on the ramp at θ from the guess m0, or
+        None if not found."""
         if not has_module:
             return np.zeros(0)
-        sol = root(lambda m: _residual(ld, context, np.r_[theta, m])[1:], guess["m"],
+        sol = root(lambda m: _residual(ld, context, np.r_[theta, m])[1:], m0,
                    method="hybr", options=dict(xtol=1e-13, maxfev=200))
         if np.max(np.abs(_residual(ld, context, np.r_[theta, sol.x])[1:])) < 1e-6:
-            guess["m"] = sol.x
             return sol.x
         return None
 
-    def hinge(theta):
-        m = module_at(theta)
+    def hinge(theta, m0):
+        m = module_at(theta, m0)
         if m is None:
-            return math.nan
-        return _residual(ld, context, np.r_[theta, m])[0]
+            return math.nan, None
+        return _residual(ld, context, np.r_[theta, m])[0], m
 
     lo = math.radians(s.ramp.min_angle_deg - 3.0)
     hi = math.radians(s.ramp.max_angle_deg + 3.0)
     grid = np.linspace(lo, hi, int(round(math.degrees(hi - lo))) + 1)
-    # Scan from the initial angle outwards so that the module's solution is continued.
-    order = np.argsort(np.abs(grid - theta0))
-    values = np.empty(grid.size)
-    for i in order:
-        values[i] = hinge(grid[i])
+    values = np.full(grid.size, math.nan)
+    sols = [None] * grid.size
+    # Two monotone sweeps outwards from the initial angle, each continuing the module's
+    # rest from its neighbour (the module's rest changes smoothly with θ).
+    start = int(np.argmin(np.abs(grid - theta0)))
+    for sweep in (range(start, grid.size), range(start, -1, -1)):
+        m_prev = guess["m"]
+        for i in sweep:
+            values[i], m = hinge(grid[i], m_prev)
+            if m is not None:
+                sols[i] = m
+                m_prev = m
     roots = []
     for i in range(grid.size - 1):
         a, b = values[i], values[i + 1]
         if not (np.isfinite(a) and np.isfinite(b)):
             continue  # the module found no rest there
         if a == 0.0 or a * b < 0.0:
+            m0 = sols[i]
             try:
-                r = grid[i] if a == 0.0 else brentq(hinge, grid[i], grid[i + 1], xtol=1e-13)
-            except ValueError:  # the module's rest jumped between the ends: no clean root
+                r = grid[i] if a == 0.0 else brentq(
+                    lambda th, m0=m0: hinge(th, m0)[0], grid[i], grid[i + 1], xtol=1e-13)
+            except ValueError:  # the module's rest jumped inside the bracket: no clean root
                 continue
-            roots.append((r, a > b))  # stable when the acceleration falls through zero
-    stable_roots = [r for r, st in roots if st] or [r for r, _ in roots]
-    if not stable_roots:
+            roots.append((r, a > b, m0))  # stable when the acceleration falls through zero
+    candidates = [(r, m0) for r, st, m0 in roots if st] or [(r, m0) for r, _, m0 in roots]
+    if not candidates:
         finite = np.where(np.isfinite(values), np.abs(values), np.inf)
-        theta = grid[int(np.argmin(finite))]
+        i = int(np.argmin(finite))
+        theta, m0 = grid[i], sols[i] if sols[i] is not None else guess["m"]
     else:
-        theta = min(stable_roots, key=lambda r: abs(r - theta0))
-    m = module_at(theta)
+        theta, m0 = min(candidates, key=lambda c: abs(c[0] - theta0))
+    m = module_at(theta, m0) if has_module else np.zeros(0)
     if m is None:
-        m = guess["m"]
+        m = m0
     u = np.r_[theta, m]
     res = _residual(ld, context, u)
     err = float(np.max(np.abs(res)))
     module = tuple(u[1:]) if has_module else None
     eq = Equilibrium(ld, context, float(theta), module, err, bool(roots) and err < max(tol, 1e-7))
-    eq.all_angles = [(float(r), bool(st)) for r, st in roots]
+    eq.all_angles = [(float(r), bool(st)) for r, st, _ in roots]
     return eq

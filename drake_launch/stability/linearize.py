@@ -83,10 +83,10 @@ def linearize(diagram, context, scale=None) -> Linearization:
 @dataclasses.dataclass
 class Mode:
     eigenvalue: complex
-    period: float | None  # 2π/|λ| [s] for an oscillatory mode, else None
+    period: float | None  # undamped natural period 2π/|λ| [s] of an oscillatory mode
     damping_ratio: float | None  # −Re λ / |λ|
     vector: np.ndarray  # eigenvector (normalised, largest component real positive)
-    dominant: list  # [(state name, |component|)] of the largest components
+    dominant: list  # [(state name, |component|)]: largest entries (mixed units: rad, m, /s)
 
 
 def modes(A: np.ndarray, names: list[str], top: int = 3) -> list[Mode]:
@@ -105,9 +105,10 @@ def modes(A: np.ndarray, names: list[str], top: int = 3) -> list[Mode]:
         order = np.argsort(mag)[::-1][:top]
         oscill = abs(l.imag) > 1e-9
         w = abs(l)
+        neutral = w < 1e-6  # a rigid-body or constraint mode, within round-off of zero
         out.append(Mode(
             eigenvalue=complex(l),
-            period=2 * np.pi / w if oscill and w > 0 else None,
-            damping_ratio=(-l.real / w) if w > 0 else None,
+            period=2 * np.pi / w if oscill and not neutral else None,
+            damping_ratio=None if neutral else -l.real / w,
             vector=v, dominant=[(names[j], float(mag[j])) for j in order]))
     return out

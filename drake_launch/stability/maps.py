@@ -24,12 +24,15 @@ FIELDS = ("hinge_height", "module_station", "pontoon_volume", "converged",
 def _point(s, station, hinge_height, volume, sea_level):
     from drake_launch.stability.study import ramp_stability
 
+    asked = dict(hinge_height=hinge_height, module_station=station,
+                 pontoon_volume=(volume if volume is not None
+                                 else s.pontoon.length * s.pontoon.breadth * s.pontoon.height))
     try:
         r = ramp_stability(s, station, hinge_height, sea_level, volume)
     except Exception as exc:  # a point that cannot be built is reported, not fatal
-        return dict(hinge_height=hinge_height, module_station=station,
-                    pontoon_volume=volume, converged=False, error=str(exc))
-    return {k: r[k] for k in FIELDS}
+        return dict(asked, converged=False, error=str(exc))
+    # The map's axes are the values asked for (not values recomputed from them).
+    return {**{k: r[k] for k in FIELDS}, **asked}
 
 
 def stability_map(s, hinge_heights, stations, volumes, sea_level=0.0, client=None,
@@ -71,6 +74,10 @@ def rows_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
+def _ok(row) -> bool:
+    return bool(row.get("converged"))
+
+
 def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
     """One PNG per module station: hinge height × pontoon volume."""
     import matplotlib
@@ -82,23 +89,26 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
     stations = sorted({r["module_station"] for r in rows}, key=lambda v: -1 if v is None else v)
     for st in stations:
         sub = [r for r in rows if r["module_station"] == st]
-        H = np.array(sorted({r["hinge_height"] for r in sub}))
-        V = np.array(sorted({r["pontoon_volume"] for r in sub}))
+        H = np.array(sorted({round(r["hinge_height"], 9) for r in sub}))
+        V = np.array(sorted({round(r["pontoon_volume"], 9) for r in sub}))
         Z = np.full((V.size, H.size), np.nan)
         for r in sub:
             if r.get("converged"):
-                i = np.searchsorted(V, r["pontoon_volume"])
-                Z[i, np.searchsorted(H, r["hinge_height"])] = r["equilibrium_angle_deg"]
+                i = np.searchsorted(V, round(r["pontoon_volume"], 9))
+                Z[i, np.searchsorted(H, round(r["hinge_height"], 9))] = \
+                    r["equilibrium_angle_deg"]
         fig, ax = plt.subplots(figsize=(8, 5))
         dh = (H[1] - H[0]) if H.size > 1 else 1.0
         dv = (V[1] - V[0]) if V.size > 1 else 1.0
         im = ax.pcolormesh(np.r_[H - dh / 2, H[-1] + dh / 2], np.r_[V - dv / 2, V[-1] + dv / 2],
                            Z, cmap="viridis", shading="flat")
         fig.colorbar(im, ax=ax, label="equilibrium ramp angle [deg]")
-        marks = (("on_stop", lambda r: r.get("on_stop"), "s", "white", "on its stop"),
-                 ("dry", lambda r: r.get("pontoon") == "dry", "v", "orange", "pontoon dry"),
-                 ("full", lambda r: r.get("pontoon") == "fully immersed", "^", "cyan",
-                  "pontoon fully immersed"),
+        marks = (("on_stop", lambda r: _ok(r) and r.get("on_stop"), "s", "white",
+                  "on its stop"),
+                 ("dry", lambda r: _ok(r) and r.get("pontoon") == "dry", "v", "orange",
+                  "pontoon dry"),
+                 ("full", lambda r: _ok(r) and r.get("pontoon") == "fully immersed", "^",
+                  "cyan", "pontoon fully immersed"),
                  ("unstable", lambda r: r.get("converged") and not r.get("stable"), "x", "red",
                   "unstable"),
                  ("none", lambda r: not r.get("converged"), "o", "black", "no equilibrium"))

@@ -73,7 +73,7 @@ def test_linearised_pitch_matches_a_small_amplitude_simulation(station):
     # A hinge damper gives the pitch mode a damping ratio worth comparing (~0.1); drag and
     # slamming are quadratic and vanish in the linearisation, so the swing is kept small
     # (0.05°) for them to stay below 1 % of the linear damping.
-    s = make_scenario("ramp.hinge_damping=1e6")
+    s = make_scenario("ramp.hinge_damping=6e6")
     r = ramp_stability(s, station)
     T_lin, z_lin = r["pitch_period"], r["pitch_damping_ratio"]
     assert 0.05 < z_lin < 0.3
@@ -145,3 +145,25 @@ def test_cli_stability_report(tmp_path):
                           str(SCENARIO1), "--map", "--hinge-heights", "x:y"],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_hinge_damper_acts_on_the_whole_inertia():
+    """ζ = c / (2 √(K (I + A))) with I the dry inertia about the hinge and A the hulls'
+    added inertia about it (as in tests/hydro/test_added_mass.py): the damper must act
+    against the inertia that includes the water, not the dry one alone."""
+    c = 6e6
+    s = make_scenario(f"ramp.hinge_damping={c}")
+    r = ramp_stability(s, None)
+    ld = r["_equilibrium"].launch
+    lay = ld.layout
+    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
+    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
+         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
+    A = 0.0
+    for h in ld.systems["added_mass"].hulls:
+        rc = r_cm if h.name == "ramp_structure" else p_cm
+        ey = np.array([0.0, 1.0, 0.0])
+        V = np.concatenate([ey, np.cross(ey, rc)])
+        A += V @ h.A0 @ V
+    K = r["restoring_moment_slope"]
+    assert r["pitch_damping_ratio"] == pytest.approx(c / (2 * math.sqrt(K * (I + A))), rel=0.02)
