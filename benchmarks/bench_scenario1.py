@@ -29,7 +29,7 @@ DEFAULT = HERE.parent / "scenarios" / "scenario1_still_water.yaml"
 def per_system_cost(ld, states, repeat=50):
     """µs per output calculation of each force system, inputs fixed from the Diagram.
 
-    Each force system's ``CalcSpatialForce`` (and ``WettedSurface.CalcWettedSurface``) is
+    Each force system's wrench calculation (and ``WettedSurface.CalcWettedSurface``) is
     called directly on a context with fixed inputs, so only the system's own work is
     timed: no cache, no upstream system.
     """
@@ -40,8 +40,10 @@ def per_system_cost(ld, states, repeat=50):
     for name, sys_ in ld.systems.items():
         if hasattr(sys_, "_calc_cache"):  # the work sits in a cache shared by two ports
             calcs[name] = (None, "_calc_cache")
-        elif hasattr(sys_, "CalcSpatialForce"):
-            calcs[name] = ("spatial_force", "CalcSpatialForce")
+        elif hasattr(sys_, "calc_wrenches"):  # returns the wrench rows, no output
+            calcs[name] = ("", "calc_wrenches")
+        elif name == "wrench_sum":
+            calcs[name] = ("", "sum")
         elif hasattr(sys_, "CalcGeneralizedForce"):
             calcs[name] = ("generalized_force", "CalcGeneralizedForce")
         elif hasattr(sys_, "CalcWettedSurface"):
@@ -50,6 +52,8 @@ def per_system_cost(ld, states, repeat=50):
         sys_ = ld.systems[name]
         if port_name is None:
             value = AbstractValue.Make(())
+        elif port_name == "":
+            value = None
         else:
             value = sys_.GetOutputPort(port_name).Allocate()
             if port_name == "generalized_force":  # a vector port's calc takes the vector
@@ -66,7 +70,10 @@ def per_system_cost(ld, states, repeat=50):
         t0 = time.perf_counter()
         for _ in range(repeat):
             for own in contexts:
-                calc(own, value)
+                if value is None:
+                    calc(own)
+                else:
+                    calc(own, value)
         out[name] = (time.perf_counter() - t0) / (repeat * len(contexts)) * 1e6
     return out
 

@@ -8,9 +8,10 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.contact.nodes import ContactLaw, ContactModel, ContactPair
 from drake_launch.plant.ports import (
-    ForceList,
+    declare_force_outputs,
     declare_pose_inputs,
-    declare_spatial_force_output,
+    pose_arrays,
+    velocity_arrays,
 )
 
 #: Entries of the `contact_summary` output port, in order.
@@ -36,6 +37,7 @@ class NodeContact(LeafSystem):
         spatial_force: one ``ExternallyAppliedSpatialForce`` per body involved (at Bo,
             moment about Bo, in W); node-body and patch-body reactions are equal and
             opposite.
+        wrenches: the same, [m_Bo; f] per body of ``body_indices`` in turn (W).
         contact_summary: vector with the entries of ``SUMMARY_FIELDS``.
     """
 
@@ -56,7 +58,8 @@ class NodeContact(LeafSystem):
         self._cache = self.DeclareCacheEntry(
             "contact", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
             prerequisites_of_calc=set(prereq))
-        declare_spatial_force_output(self, self.CalcSpatialForce, [self._cache.ticket()])
+        declare_force_outputs(self, self.body_indices, self.calc_wrenches,
+                              [self._cache.ticket()])
         self.DeclareVectorOutputPort(
             "contact_summary", BasicVector(len(SUMMARY_FIELDS)), self._calc_summary,
             prerequisites_of_calc={self._cache.ticket()},
@@ -66,16 +69,11 @@ class NodeContact(LeafSystem):
         self._p = np.zeros((nb, 3))
         self._w = np.zeros((nb, 3))
         self._v = np.zeros((nb, 3))
-        self._out = ForceList(self.body_indices)
 
     def evaluate(self, poses, vels):
         """Kernel results (`ContactModel.evaluate`) for the plant's poses and velocities."""
-        for k, i in enumerate(self.body_indices):
-            X, V = poses[i], vels[i]
-            self._R[k] = X.rotation().matrix()
-            self._p[k] = X.translation()
-            self._w[k] = V.rotational()
-            self._v[k] = V.translational()
+        pose_arrays(poses, self.body_indices, self._R, self._p)
+        velocity_arrays(vels, self.body_indices, self._w, self._v)
         return self.model.evaluate(self._R, self._p, self._w, self._v)
 
     def summary(self, results) -> np.ndarray:
@@ -101,13 +99,9 @@ class NodeContact(LeafSystem):
     def _calc_cache(self, context, value):
         value.set_value(self.evaluate(self._poses.Eval(context), self._vels.Eval(context)))
 
-    def CalcSpatialForce(self, context, output):
-        active, wrench = self._cache.Eval(context)[1::4]
-        if not active.any():
-            output.set_value([])
-            return
-        output.set_value(self._out.make(
-            [(i, wrench[k, 3:], wrench[k, :3]) for k, i in enumerate(self.body_indices)]))
+    def calc_wrenches(self, context) -> np.ndarray:
+        """(nb, 6) [m_Bo; f] on each body of ``body_indices``, in W."""
+        return self._cache.Eval(context)[5]
 
     def _calc_summary(self, context, output):
         output.SetFromVector(self.summary(self._cache.Eval(context)))

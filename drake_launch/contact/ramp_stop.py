@@ -18,7 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+from drake_launch.plant.ports import declare_force_outputs
 
 
 def stop_torque(theta, theta_dot, lower, upper, k, c):
@@ -39,6 +39,7 @@ class RampStop(LeafSystem):
 
     Output ports:
         spatial_force: the stop moment on the ramp and its reaction on the ship, in W.
+        wrenches: the same, [m; f] on the ramp then on the ship.
         stop_torque: vector [τ] about the hinge axis [N m] (positive lowers the free end).
     """
 
@@ -56,14 +57,13 @@ class RampStop(LeafSystem):
         self.q_index, self.v_index = q_index, v_index
         self.ramp_index, self.ship_index = ramp_index, ship_index
         self.lower, self.upper, self.k, self.c = lower, upper, k, c
-        self._out = ForceList([ramp_index, ship_index])
         self._axis = None if fixed_axis_W is None else np.asarray(fixed_axis_W, float)
         self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
         prereq = [self.input_port_ticket(self._state.get_index()),
                   self.input_port_ticket(self._poses.get_index())]
-        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
+        declare_force_outputs(self, [ramp_index, ship_index], self.calc_wrenches, prereq)
         self.DeclareVectorOutputPort("stop_torque", BasicVector(1), self._calc_torque,
                                      prerequisites_of_calc=set(prereq))
 
@@ -72,16 +72,16 @@ class RampStop(LeafSystem):
         return stop_torque(x[self.q_index], x[self.v_index], self.lower, self.upper,
                            self.k, self.c)
 
-    def CalcSpatialForce(self, context, output):
+    def calc_wrenches(self, context) -> np.ndarray:
+        """Rows [m; f] on the ramp and on the ship (W): ±τ along the hinge axis."""
+        W = np.zeros((2, 6))
         tau = self._torque(context)
-        if tau == 0.0:
-            output.set_value([])
-            return
-        axis_W = self._axis if self._axis is not None else \
-            self._poses.Eval(context)[self.ship_index].rotation().matrix()[:, 1]
-        m = tau * axis_W
-        output.set_value(self._out.make([(self.ramp_index, np.zeros(3), m),
-                                         (self.ship_index, np.zeros(3), -m)]))
+        if tau != 0.0:
+            axis_W = self._axis if self._axis is not None else \
+                self._poses.Eval(context)[self.ship_index].GetAsMatrix34()[:, 1]
+            W[0, :3] = tau * axis_W
+            W[1, :3] = -W[0, :3]
+        return W
 
     def _calc_torque(self, context, output):
         output.SetAtIndex(0, self._torque(context))

@@ -19,12 +19,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.plant.ports import (
-    ForceList,
-    cross3,
-    declare_pose_inputs,
-    declare_spatial_force_output,
-)
+from drake_launch.plant.ports import cross3, declare_force_outputs, declare_pose_inputs
 
 
 class ReleaseHook(LeafSystem):
@@ -35,6 +30,7 @@ class ReleaseHook(LeafSystem):
 
     Output ports:
         spatial_force: the wire tension on the module and its reaction on the carrier.
+        wrenches: the same as [m_Bo; f] rows, in W (`plant.ports.declare_force_outputs`).
     """
 
     def __init__(self, module_index, carrier_index, p_MH_M, p_CA_C, release_time, k, c):
@@ -44,10 +40,9 @@ class ReleaseHook(LeafSystem):
         self.p_CA = np.asarray(p_CA_C, float)
         self.release_time = float(release_time)
         self.k, self.c = float(k), float(c)
-        self._out = ForceList([self.module_index, self.carrier_index])
         self._poses, self._vels = declare_pose_inputs(self)
-        declare_spatial_force_output(
-            self, self.CalcSpatialForce,
+        declare_force_outputs(
+            self, [self.module_index, self.carrier_index], self.calc_wrenches,
             [self.time_ticket(), self.input_port_ticket(self._poses.get_index()),
              self.input_port_ticket(self._vels.get_index())])
 
@@ -67,17 +62,16 @@ class ReleaseHook(LeafSystem):
         T = max(0.0, self.k * delta + self.c * ddelta)
         return T, -T * x_c, p_h, pm, pc
 
-    def CalcSpatialForce(self, context, output):
+    def calc_wrenches(self, context) -> np.ndarray:
+        """Rows [m_Bo; f] on the module and on the carrier (W); zero once released."""
+        W = np.zeros((2, 6))
         if context.get_time() >= self.release_time:
-            output.set_value([])
-            return
+            return W
         T, f, p_h, pm, pc = self.tension(self._poses.Eval(context), self._vels.Eval(context))
-        if T == 0.0:
-            output.set_value([])
-            return
-        output.set_value(self._out.make([
-            (self.module_index, f, cross3(p_h - pm, f)),
-            (self.carrier_index, -f, cross3(p_h - pc, -f))]))
+        if T > 0.0:
+            W[0, :3], W[0, 3:] = cross3(p_h - pm, f), f
+            W[1, :3], W[1, 3:] = cross3(p_h - pc, -f), -f
+        return W
 
     @staticmethod
     def AddToBuilder(builder, plant, module, carrier, p_MH_M, p_CA_C, release_time, k, c):

@@ -151,19 +151,27 @@ class AddedMass(LeafSystem):
 
     Input ports:
         state: the plant's [q; v].
-        applied_spatial_force: every other spatial force on the plant (the same list the
-            plant receives).
+        body_wrenches: the net [m_Bo; f] (W) on each body of ``wrench_bodies`` from the
+            force systems (`plant.wrench_sum.WrenchSum`), if any.
+        applied_spatial_force: the spatial forces of any other system on the plant (a
+            user's own), if ``other_forces``.
         wetted_area: wetted area of each hull [m²] (from `WettedSurface`).
         wave_field: ``WaveSnapshot`` from `Waves` (the water's acceleration).
+
+    Every force the plant receives besides gravity and joint damping must reach this
+    system through one of those ports: τ_F of the module docstring is their sum.
 
     Output ports:
         generalized_force: τ for the plant's `applied_generalized_force` input [nv].
         added_mass: diag(A_k) of each hull in turn (6 per hull; [rot; trans], body axes).
     """
 
-    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int, prescribed=None):
+    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int, prescribed=None,
+                 wrench_bodies=(), other_forces: bool = False):
         """``prescribed``: None, or (floating body, motion with ``state(t) -> (X_WB, V, A)``,
-        ω_n) for a body whose motion is imposed."""
+        ω_n) for a body whose motion is imposed. ``wrench_bodies``: the body order of the
+        `body_wrenches` input (none: no such input). ``other_forces``: declare the
+        `applied_spatial_force` list input for forces that come as lists only."""
         super().__init__()
         self.plant = plant
         self.hulls = list(hulls)
@@ -172,13 +180,23 @@ class AddedMass(LeafSystem):
         nx, nv = plant.num_multibody_states(), plant.num_velocities()
         self.nv = nv
         self._state = self.DeclareVectorInputPort("state", BasicVector(nx))
-        self._forces = self.DeclareAbstractInputPort(
-            "applied_spatial_force", AbstractValue.Make([ExternallyAppliedSpatialForce()]))
+        inputs = [self._state]
+        rows = [int(i) for i in wrench_bodies]
+        self._wrenches = None
+        if rows:
+            self._wrenches = self.DeclareVectorInputPort("body_wrenches",
+                                                         BasicVector(6 * len(rows)))
+            inputs.append(self._wrenches)
+        self._forces = None
+        if other_forces:
+            self._forces = self.DeclareAbstractInputPort(
+                "applied_spatial_force", AbstractValue.Make([ExternallyAppliedSpatialForce()]))
+            inputs.append(self._forces)
         self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model()))
-        prereq = {self.input_port_ticket(p.get_index())
-                  for p in (self._state, self._forces, self._areas, self._waves)}
+        inputs += [self._areas, self._waves]
+        prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
         self.DeclareVectorOutputPort("generalized_force", BasicVector(nv),
                                      self.CalcGeneralizedForce, prerequisites_of_calc=prereq)
         self.DeclareVectorOutputPort("added_mass", BasicVector(6 * len(self.hulls)),
@@ -188,6 +206,13 @@ class AddedMass(LeafSystem):
         self._world = plant.world_frame()
         self._frames = {}
         self._zero = np.zeros(3)
+        # Bodies welded to the world (a held ship) have a zero Jacobian: their wrenches
+        # are left out.
+        ctx0 = plant.CreateDefaultContext()
+        self._moving = [(r, b) for r, b in enumerate(rows)
+                        if np.any(plant.CalcJacobianSpatialVelocity(
+                            ctx0, JacobianWrtVariable.kV, self._frame(b), self._zero,
+                            self._world, self._world))]
         # Joint damping (the plant applies it itself): it must enter the solve too, or it
         # would act on the rigid inertia alone. D v with D diagonal over the velocities.
         self._damping = np.zeros(nv)
@@ -221,13 +246,16 @@ class AddedMass(LeafSystem):
         R_err = X_p.rotation().multiply(X.rotation().inverse())
         aa = R_err.ToAngleAxis()
         e = np.concatenate([aa.angle() * aa.axis(), X_p.translation() - X.translation()])
-        dV = V_p - np.concatenate([V.rotational(), V.translational()])
+        dV = V_p - V.get_coeffs()
         start = body.floating_velocities_start_in_v()
         return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
 
-    def solve(self, x, forces, areas, t=0.0, waves=None):
+    def solve(self, x, wrenches, areas, t=0.0, waves=None, forces=()):
         """(v̇, τ): accelerations with added mass (and the prescribed motion, if any) and
-        the generalized force that yields them."""
+        the generalized force that yields them.
+
+        ``wrenches``: (n, 6) net [m_Bo; f] in W on the bodies of ``wrench_bodies`` (or
+        None); ``forces``: any other ExternallyAppliedSpatialForce list."""
         plant, ctx = self.plant, self._ctx
         plant.SetPositionsAndVelocities(ctx, x)
         v = np.asarray(x[plant.num_positions():], float)
@@ -243,22 +271,21 @@ class AddedMass(LeafSystem):
                     ctx, kV, self._frame(i), self._zero, self._world, self._world)
             return J_Bo[i]
 
-        if forces:
-            # Sum the wrenches per body first (moved to the body origin), then one Jᵀ each.
-            bodies = [int(F.body_index) for F in forces]
-            W = np.array([F.F_Bq_W.get_coeffs() for F in forces])
-            P = np.array([F.p_BoBq_B for F in forces])
-            if P.any():
-                for n in range(len(forces)):
-                    if P[n].any():
-                        R = plant.EvalBodyPoseInWorld(ctx, self._body(bodies[n])) \
-                            .rotation().matrix()
-                        W[n, :3] += cross3(R @ P[n], W[n, 3:])
-            per_body = {}
-            for n, i in enumerate(bodies):
-                per_body[i] = per_body[i] + W[n] if i in per_body else W[n]
-            for i, w in per_body.items():
-                tau_rigid = tau_rigid + jac(i).T @ w
+        if wrenches is not None:
+            nonzero = wrenches.any(axis=1).tolist()
+            for r, i in self._moving:
+                if nonzero[r]:
+                    tau_rigid = tau_rigid + jac(i).T @ wrenches[r]
+        for F in forces:
+            # A user's own forces: any application point.
+            i = int(F.body_index)
+            w = F.F_Bq_W.get_coeffs()
+            p = F.p_BoBq_B
+            if np.any(p):
+                R = plant.EvalBodyPoseInWorld(ctx, self._body(i)).GetAsMatrix34()[:, :3]
+                w = w.copy()
+                w[:3] += cross3(R @ p, w[3:])
+            tau_rigid = tau_rigid + jac(i).T @ w
         nh = len(self.hulls)
         scale = np.array([areas[h.area_index] / h.S0 for h in self.hulls])
         Jh = np.zeros((nh, 6, self.nv))
@@ -268,14 +295,14 @@ class AddedMass(LeafSystem):
             if scale[k] <= 0.0:
                 continue
             Jh[k] = jac(h.body_index)
-            Rh[k] = plant.EvalBodyPoseInWorld(ctx, self._body(h.body_index)).rotation().matrix()
+            X = plant.EvalBodyPoseInWorld(ctx, self._body(h.body_index)).GetAsMatrix34()
+            Rh[k] = X[:, :3]
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._frame(h.body_index), h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
             if waves is not None and not waves.is_still:
                 # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
-                p_cm = plant.EvalBodyPoseInWorld(ctx, self._body(h.body_index)).multiply(
-                    h.p_BoBcm_B)
+                p_cm = X[:, :3] @ h.p_BoBcm_B + X[:, 3]
                 bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
         if self.prescribed is None:
             vdot = _solve_kernel(M, tau_rigid, v, Jh, Rh, self._p_cm, bias, self._A0, scale)
@@ -287,8 +314,10 @@ class AddedMass(LeafSystem):
 
     def CalcGeneralizedForce(self, context, output):
         x = self._state.Eval(context)
-        _, tau = self.solve(x, self._forces.Eval(context), self._areas.Eval(context),
-                            context.get_time(), self._waves.Eval(context))
+        forces = self._forces.Eval(context) if self._forces is not None else ()
+        W = self._wrenches.Eval(context).reshape(-1, 6) if self._wrenches is not None else None
+        _, tau = self.solve(x, W, self._areas.Eval(context),
+                            context.get_time(), self._waves.Eval(context), forces)
         output.SetFromVector(tau)
 
     def _calc_diag(self, context, output):
@@ -296,23 +325,35 @@ class AddedMass(LeafSystem):
         output.SetFromVector(np.concatenate([np.diag(a) for a in A]) if A else np.zeros(0))
 
     @staticmethod
-    def AddToBuilder(builder, plant, forces_port, wetted_surface, hulls, prescribed=None,
-                     waves=None):
-        """Wire the system: ``forces_port`` is the output carrying every other applied
-        spatial force (it feeds the plant too); ``wetted_surface`` may be None when there
-        are no hulls (prescribed motion only)."""
+    def AddToBuilder(builder, plant, wrench_sum, other_forces, wetted_surface, hulls,
+                     prescribed=None, waves=None):
+        """Wire the system. ``wrench_sum``: the `WrenchSum` of the force systems (or None);
+        ``other_forces``: systems whose forces come only as `spatial_force` lists (a
+        user's own). ``wetted_surface`` may be None when there are no hulls (prescribed
+        motion only)."""
+        from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer
+        from pydrake.systems.primitives import ConstantVectorSource
+
         n_areas = len(wetted_surface.bodies) if wetted_surface is not None else 1
-        sys = builder.AddNamedSystem("added_mass",
-                                     AddedMass(plant, hulls, n_areas, prescribed))
+        sys = builder.AddNamedSystem("added_mass", AddedMass(
+            plant, hulls, n_areas, prescribed,
+            wrench_sum.body_indices if wrench_sum is not None else (), bool(other_forces)))
         builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
-        builder.Connect(forces_port, sys.GetInputPort("applied_spatial_force"))
+        if wrench_sum is not None:
+            builder.Connect(wrench_sum.GetOutputPort("body_wrenches"),
+                            sys.GetInputPort("body_wrenches"))
+        if other_forces:
+            mux = builder.AddNamedSystem(
+                "added_mass_other_forces",
+                ExternallyAppliedSpatialForceMultiplexer(len(other_forces)))
+            for i, f in enumerate(other_forces):
+                builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
+            builder.Connect(mux.get_output_port(), sys.GetInputPort("applied_spatial_force"))
         builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
         if wetted_surface is not None:
             builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
                             sys.GetInputPort("wetted_area"))
         else:
-            from pydrake.systems.primitives import ConstantVectorSource
-
             zero = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
             builder.Connect(zero.get_output_port(), sys.GetInputPort("wetted_area"))
         builder.Connect(sys.GetOutputPort("generalized_force"),

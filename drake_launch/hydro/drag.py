@@ -16,14 +16,11 @@ import numpy as np
 from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from drake_launch.hydro.panels import interpolate_on_panels
 from drake_launch.hydro.wetted import WettedState
-from drake_launch.plant.ports import (
-    ForceList,
-    declare_spatial_force_output,
-)
+from drake_launch.plant.ports import declare_force_outputs, velocity_arrays
 from drake_launch.waves.field import WaveSnapshot
 
 
@@ -96,7 +93,6 @@ class PanelDrag(LeafSystem):
         self.body_indices = [b.body_index for b in bodies]
         self.C_F = np.array([b.C_F for b in bodies], float)
         self.C_P = np.array([b.C_P for b in bodies], float)
-        self._out = ForceList(self.body_indices)
         nb = len(bodies)
         self._w = np.zeros((nb, 3))
         self._v = np.zeros((nb, 3))
@@ -109,17 +105,12 @@ class PanelDrag(LeafSystem):
         )
         prereq = [self.input_port_ticket(p.get_index())
                   for p in (self._wetted, self._vels, self._waves)]
-        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
-        self.DeclareVectorOutputPort("wrenches", BasicVector(6 * nb), self._calc_wrenches,
-                                     prerequisites_of_calc=set(prereq))
+        declare_force_outputs(self, self.body_indices, self.calc_wrenches, prereq)
 
     def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
         """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W."""
         w, v = self._w.copy(), self._v.copy()
-        for k, i in enumerate(self.body_indices):
-            V = vels[i]
-            w[k] = V.rotational()
-            v[k] = V.translational()
+        velocity_arrays(vels, self.body_indices, w, v)
         P = ws.panels
         if ws.surface is None:
             u = np.zeros_like(P.wetted_centroid)
@@ -131,21 +122,12 @@ class PanelDrag(LeafSystem):
         return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
                             w, v, ws.p, self.rho, self.C_F, self.C_P)
 
-    def _calc_wrenches(self, context, output):
-        ws = self._wetted.Eval(context)
-        W = (np.zeros((len(self.body_indices), 6)) if ws.panels.is_dry else
-             self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context)))
-        output.SetFromVector(W.ravel())
-
-    def CalcSpatialForce(self, context, output):
+    def calc_wrenches(self, context) -> np.ndarray:
+        """`wrenches` of the context's inputs (zero rows for dry hulls)."""
         ws = self._wetted.Eval(context)
         if ws.panels.is_dry:
-            output.set_value([])
-            return
-        W = self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context))
-        output.set_value(self._out.make(
-            [(i, W[k, 3:], W[k, :3]) for k, i in enumerate(self.body_indices)
-             if ws.wetted_area[k] > 0.0]))
+            return np.zeros((len(self.body_indices), 6))
+        return self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context))
 
     @staticmethod
     def AddToBuilder(builder, plant, wetted_surface, waves, rho: float) -> PanelDrag:

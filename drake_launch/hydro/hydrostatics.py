@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from drake_launch.hydro.panels import pressure_wrenches
 from drake_launch.hydro.wetted import WettedState
-from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+from drake_launch.plant.ports import declare_force_outputs
 from drake_launch.waves.field import WaveSnapshot
 
 
@@ -51,16 +51,13 @@ class Hydrostatics(LeafSystem):
         self.g = float(g)
         self.body_indices = [b.body_index for b in bodies]
         self.fraction = np.array([b.displacement_fraction for b in bodies])
-        self._out = ForceList(self.body_indices)
         self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
         self._waves = self.DeclareAbstractInputPort(
             "wave_field", AbstractValue.Make(WaveSnapshot.model())
         )
         prereq = [self.input_port_ticket(self._wetted.get_index()),
                   self.input_port_ticket(self._waves.get_index())]
-        declare_spatial_force_output(self, self.CalcSpatialForce, prereq)
-        self.DeclareVectorOutputPort("wrenches", BasicVector(6 * len(self.body_indices)),
-                                     self._calc_wrenches, prerequisites_of_calc=set(prereq))
+        declare_force_outputs(self, self.body_indices, self.calc_wrenches, prereq)
 
     def wrenches(self, ws: WettedState, waves: WaveSnapshot) -> np.ndarray:
         """(nb, 6) [m_Bo; f] on each hull (W), scaled by its displacement fraction."""
@@ -69,21 +66,12 @@ class Hydrostatics(LeafSystem):
                               ws.sub_body, ws.p)
         return w * self.fraction[:, None]
 
-    def _calc_wrenches(self, context, output):
-        ws = self._wetted.Eval(context)
-        w = (np.zeros((len(self.body_indices), 6)) if ws.panels.is_dry
-             else self.wrenches(ws, self._waves.Eval(context)))
-        output.SetFromVector(w.ravel())
-
-    def CalcSpatialForce(self, context, output):
+    def calc_wrenches(self, context) -> np.ndarray:
+        """`wrenches` of the context's inputs (zero rows for a dry hull)."""
         ws = self._wetted.Eval(context)
         if ws.panels.is_dry:
-            output.set_value([])
-            return
-        w = self.wrenches(ws, self._waves.Eval(context))
-        output.set_value(self._out.make(
-            [(i, w[k, 3:], w[k, :3]) for k, i in enumerate(self.body_indices)
-             if ws.wetted_area[k] > 0.0]))
+            return np.zeros((len(self.body_indices), 6))
+        return self.wrenches(ws, self._waves.Eval(context))
 
     @staticmethod
     def AddToBuilder(builder, wetted_surface, waves, rho: float, g: float) -> Hydrostatics:

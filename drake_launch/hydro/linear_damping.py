@@ -13,12 +13,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.plant.ports import (
-    ForceList,
-    cross3,
-    declare_pose_inputs,
-    declare_spatial_force_output,
-)
+from drake_launch.plant.ports import cross3, declare_force_outputs, declare_pose_inputs
 
 
 class LinearDamping(LeafSystem):
@@ -30,6 +25,7 @@ class LinearDamping(LeafSystem):
 
     Output ports:
         spatial_force: the damping force and moment on the body (at Bo, in W).
+        wrenches: the same as [m_Bo; f] rows, in W (`plant.ports.declare_force_outputs`).
     """
 
     def __init__(self, body_index: int, p_BoBcm_B, translational, rotational):
@@ -44,21 +40,22 @@ class LinearDamping(LeafSystem):
         self.p_com = np.asarray(p_BoBcm_B, float)
         self.c_t = np.asarray(translational, float)
         self.c_r = np.asarray(rotational, float)
-        self._out = ForceList([self.body_index])
         self._poses, self._vels = declare_pose_inputs(self)
-        declare_spatial_force_output(
-            self, self.CalcSpatialForce, [self.input_port_ticket(self._poses.get_index()),
-                               self.input_port_ticket(self._vels.get_index())])
+        declare_force_outputs(
+            self, [self.body_index], self.calc_wrenches,
+            [self.input_port_ticket(self._poses.get_index()),
+             self.input_port_ticket(self._vels.get_index())])
 
-    def CalcSpatialForce(self, context, output):
-        X = self._poses.Eval(context)[self.body_index]
-        V = self._vels.Eval(context)[self.body_index]
-        r = X.rotation().matrix() @ self.p_com
-        w = V.rotational()
-        v_cm = V.translational() + cross3(w, r)
+    def calc_wrenches(self, context) -> np.ndarray:
+        """(1, 6) [m_Bo; f] of the damper on the body, in W."""
+        X = self._poses.Eval(context)[self.body_index].GetAsMatrix34()
+        V = self._vels.Eval(context)[self.body_index].get_coeffs()
+        r = X[:, :3] @ self.p_com
+        w = V[:3]
+        v_cm = V[3:] + cross3(w, r)
         f = -self.c_t * v_cm
         m = -self.c_r * w + cross3(r, f)
-        output.set_value(self._out.make([(self.body_index, f, m)]))
+        return np.concatenate([m, f])[None, :]
 
     @staticmethod
     def AddToBuilder(builder, plant, body, translational, rotational, name=None):

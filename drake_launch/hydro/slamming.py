@@ -36,7 +36,7 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.hydro.panels import PanelSet, wetted_area_rate
-from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+from drake_launch.plant.ports import declare_force_outputs, velocity_arrays
 from drake_launch.waves.field import WaveSnapshot
 
 STEP = 1e-4
@@ -82,7 +82,7 @@ class Slamming(LeafSystem):
     Output ports:
         spatial_force: the slamming wrench of each hull whose wetted area grows (at Bo, W).
         wetted_area_rate: Ṡ of each hull [m²/s].
-        slamming_wrench: [m_Bo; f] of each hull in turn (6 per hull, W).
+        wrenches: [m_Bo; f] of each hull in turn (6 per hull, W).
     """
 
     def __init__(self, bodies, hulls):
@@ -93,7 +93,6 @@ class Slamming(LeafSystem):
         self.hulls = list(hulls)
         self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
         self.body_indices = [b.body_index for b in self.bodies]
-        self._out = ForceList(self.body_indices)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
         self._A0 = np.array([h.A0 for h in self.hulls], float).reshape(-1, 6, 6)
@@ -109,12 +108,10 @@ class Slamming(LeafSystem):
         self._cache = self.DeclareCacheEntry(
             "slamming", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
             prerequisites_of_calc=set(prereq))
-        declare_spatial_force_output(self, self.CalcSpatialForce, [self._cache.ticket()])
+        declare_force_outputs(self, self.body_indices, self.calc_wrenches,
+                              [self._cache.ticket()])
         self.DeclareVectorOutputPort("wetted_area_rate", BasicVector(len(self.bodies)),
                                      self._calc_rate,
-                                     prerequisites_of_calc={self._cache.ticket()})
-        self.DeclareVectorOutputPort("slamming_wrench", BasicVector(6 * len(self.bodies)),
-                                     self._calc_wrench,
                                      prerequisites_of_calc={self._cache.ticket()})
 
     def area_rate(self, ws, w, v) -> np.ndarray:
@@ -135,9 +132,7 @@ class Slamming(LeafSystem):
         waves = self._waves.Eval(context)
         n = len(self.body_indices)
         w, v = np.empty((n, 3)), np.empty((n, 3))
-        for k, i in enumerate(self.body_indices):
-            w[k] = vels[i].rotational()
-            v[k] = vels[i].translational()
+        velocity_arrays(vels, self.body_indices, w, v)
         rate = self.area_rate(ws, w, v)
         growth = np.maximum(rate, 0.0) / self._S0
         u = np.zeros((n, 3))
@@ -149,16 +144,12 @@ class Slamming(LeafSystem):
     def _calc_cache(self, context, value):
         value.set_value(self.wrenches(context))
 
-    def CalcSpatialForce(self, context, output):
-        W, rate = self._cache.Eval(context)
-        output.set_value(self._out.make(
-            [(i, W[k, 3:], W[k, :3]) for k, i in enumerate(self.body_indices) if rate[k] > 0]))
+    def calc_wrenches(self, context) -> np.ndarray:
+        """(nh, 6) [m_Bo; f] of each hull, in W (zero while its wetted area shrinks)."""
+        return self._cache.Eval(context)[0]
 
     def _calc_rate(self, context, output):
         output.SetFromVector(self._cache.Eval(context)[1])
-
-    def _calc_wrench(self, context, output):
-        output.SetFromVector(self._cache.Eval(context)[0].ravel())
 
     @staticmethod
     def AddToBuilder(builder, plant, waves, wetted_surface, hulls) -> Slamming:

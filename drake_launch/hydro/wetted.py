@@ -15,7 +15,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_launch.hydro.bodies import HydroBody
 from drake_launch.hydro.panels import PanelSet, WettedPanels, per_body_sum, place, wet_panels
-from drake_launch.plant.ports import declare_pose_inputs
+from drake_launch.plant.ports import declare_pose_inputs, pose_arrays
 from drake_launch.waves.field import WaveSnapshot
 
 
@@ -121,10 +121,7 @@ class WettedSurface(LeafSystem):
     def CalcWettedSurface(self, context, value):
         poses = self._poses.Eval(context)
         R, p = self._R.copy(), self._p.copy()
-        for k, i in enumerate(self.body_indices):
-            X = poses[i]
-            R[k] = X.rotation().matrix()
-            p[k] = X.translation()
+        pose_arrays(poses, self.body_indices, R, p)
         value.set_value(wet_hulls(self.panel_set, self.bodies, R, p, self._waves.Eval(context)))
 
     def _calc_area(self, context, output):

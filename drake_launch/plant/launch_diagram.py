@@ -3,14 +3,16 @@
 Plant (continuous, `time_step = 0`): the ship (welded to the world when
 `ship.motion = fixed`), the ramp on the revolute `ramp_hinge` about +y_S (or welded at
 `ramp.lock_angle_deg`), the pontoon welded under the ramp, and the module as a free body.
-Gravity comes from the plant. Each physical effect is one LeafSystem whose
-`spatial_force` output joins the others in an `ExternallyAppliedSpatialForceMultiplexer`
-feeding the plant's `applied_spatial_force` input:
+Gravity comes from the plant. Each physical effect is one LeafSystem whose `wrenches`
+(the numbers of its `spatial_force`) join the others in `WrenchSum`, which feeds the
+plant's `applied_spatial_force` input with the net spatial force on each body and the
+added-mass solve with the same numbers:
 
     waves ─► wetted_surface ─► hydrostatics ─┐
-                    └────────► panel_drag ────┤
-    plant ─► node_contact ────────────────────┼─► force multiplexer ─► plant
-    plant ─► ramp_stop ───────────────────────┘
+                    ├────────► panel_drag ────┤
+                    └────────► slamming ──────┤
+    plant ─► node_contact ────────────────────┼─► wrench_sum ─► plant
+    plant ─► ramp_stop ───────────────────────┘       └──► added_mass ─► plant
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ from drake_launch.hydro.slamming import Slamming
 from drake_launch.hydro.wetted import WettedSurface
 from drake_launch.plant import sdf
 from drake_launch.plant.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
+from drake_launch.plant.wrench_sum import WrenchSum
 from drake_launch.scenario.schema import Scenario
 from drake_launch.ship.motion import ShipMotion
 from drake_launch.ship.rao import read_rao_table
@@ -198,7 +201,8 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
     Args:
         s: the scenario.
         extra_forces: callables ``f(builder, plant, bodies) -> system`` adding a system
-            whose `spatial_force` output joins the others (a test load, a user's own
+            whose `spatial_force` output (or `wrenches`, if it declares its outputs with
+            `ports.declare_force_outputs`) joins the others (a test load, a user's own
             force); ``bodies`` maps body names to the plant's bodies.
     """
     layout = make_layout(s)
@@ -321,19 +325,33 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         systems[extra.get_name()] = extra
         forces.append(extra)
     if forces:
-        mux = builder.AddNamedSystem("force_multiplexer",
-                                     ExternallyAppliedSpatialForceMultiplexer(len(forces)))
-        for i, f in enumerate(forces):
-            builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
-        builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
-        systems["force_multiplexer"] = mux
+        # The package's force systems reach the plant through one per-body sum of their
+        # `wrenches`; forces that come only as lists (a user's own) join it in a
+        # multiplexer.
+        with_rows = [f for f in forces if hasattr(f, "wrench_body_indices")]
+        others = [f for f in forces if not hasattr(f, "wrench_body_indices")]
+        wrench_sum = None
+        to_plant = [f.GetOutputPort("spatial_force") for f in others]
+        if with_rows:
+            wrench_sum = WrenchSum.AddToBuilder(builder, with_rows)
+            systems["wrench_sum"] = wrench_sum
+            to_plant.insert(0, wrench_sum.GetOutputPort("spatial_force"))
+        if len(to_plant) == 1:
+            builder.Connect(to_plant[0], plant.get_applied_spatial_force_input_port())
+        else:
+            mux = builder.AddNamedSystem(
+                "force_multiplexer", ExternallyAppliedSpatialForceMultiplexer(len(to_plant)))
+            for i, port in enumerate(to_plant):
+                builder.Connect(port, mux.get_input_port(i))
+            builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
+            systems["force_multiplexer"] = mux
         prescribed = None
         if ship_motion is not None:
             prescribed = (bodies["ship"], ship_motion, s.ship.tracking_frequency)
         hulls = am_hulls if s.effects.added_mass else []
         if hulls or prescribed is not None:
             systems["added_mass"] = AddedMass.AddToBuilder(
-                builder, plant, mux.get_output_port(), systems.get("wetted_surface"), hulls,
+                builder, plant, wrench_sum, others, systems.get("wetted_surface"), hulls,
                 prescribed, systems["waves"])
     diagnostics = {}
     if "node_contact" in systems:
@@ -349,7 +367,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         diagnostics["added_mass"] = systems["added_mass"].GetOutputPort("added_mass")
     if "slamming" in systems:
         diagnostics["wetted_area_rate"] = systems["slamming"].GetOutputPort("wetted_area_rate")
-        diagnostics["slamming_wrench"] = systems["slamming"].GetOutputPort("slamming_wrench")
+        diagnostics["slamming_wrench"] = systems["slamming"].GetOutputPort("wrenches")
     recorder = builder.AddNamedSystem("recorder", LaunchRecorder(
         plant.num_multibody_states(), {k: p.size() for k, p in diagnostics.items()}))
     builder.Connect(plant.get_state_output_port(), recorder.GetInputPort("state"))

@@ -1,5 +1,12 @@
 """Helpers shared by the force LeafSystems: reading Drake pose/velocity lists into numpy
-and packing spatial forces into the plant's `applied_spatial_force` list type."""
+and packing spatial forces into the plant's `applied_spatial_force` list type.
+
+Every force system of the package declares its outputs with `declare_force_outputs`: one
+cached calculation of [m_Bo; f] per body (moment about the body origin Bo, both in W)
+feeds two ports, `spatial_force` (the plant's list type) and `wrenches` (the same numbers
+as a vector, which the added-mass solve and the records read without converting Drake
+force objects back to numpy).
+"""
 
 from __future__ import annotations
 
@@ -9,6 +16,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex
+from pydrake.systems.framework import BasicVector
 
 
 def cross3(a, b) -> np.ndarray:
@@ -31,6 +39,61 @@ def declare_pose_inputs(system, with_velocities: bool = True):
     return poses, vels
 
 
+def pose_arrays(poses, body_indices, R_out, p_out):
+    """Fill R_out[k] = R_WB and p_out[k] = p_WoBo_W of body ``body_indices[k]`` from the
+    plant's `body_poses` list (one pybind call per body)."""
+    for k, i in enumerate(body_indices):
+        X = poses[i].GetAsMatrix34()
+        R_out[k] = X[:, :3]
+        p_out[k] = X[:, 3]
+
+
+def velocity_arrays(vels, body_indices, w_out, v_out):
+    """Fill w_out[k] = ω_WB_W and v_out[k] = v_WBo_W from the plant's
+    `body_spatial_velocities` list."""
+    for k, i in enumerate(body_indices):
+        V = vels[i].get_coeffs()
+        w_out[k] = V[:3]
+        v_out[k] = V[3:]
+
+
+def declare_force_outputs(system, body_indices, calc, prerequisites):
+    """Declare a force system's `spatial_force` and `wrenches` outputs from one calculation.
+
+    Args:
+        system: the LeafSystem.
+        body_indices: the bodies the system acts on (BodyIndex as int), in row order.
+        calc: ``calc(context) -> (nb, 6)`` array, row k = [m_Bo; f] on body k, both in W,
+            the moment about that body's origin Bo.
+        prerequisites: tickets the calculation depends on.
+
+    Ports:
+        spatial_force: one ``ExternallyAppliedSpatialForce`` per body whose row is not
+            exactly zero (applied at Bo, expressed in W).
+        wrenches: the rows in turn (6 per body) as a vector.
+
+    Returns the ``wrenches`` output port. The system's ``wrench_body_indices`` holds the
+    row order.
+    """
+    body_indices = [int(i) for i in body_indices]
+    nb = len(body_indices)
+    forces = ForceList(body_indices)
+    # The vector port is the cached calculation; the list port reads it (one Python
+    # callback each, no separate cache entry). Its prerequisites are the calculation's:
+    # an output port has no ticket of its own in pydrake.
+    port = system.DeclareVectorOutputPort(
+        "wrenches", BasicVector(6 * nb),
+        lambda context, output: output.SetFromVector(
+            np.asarray(calc(context), float).reshape(6 * nb)),
+        prerequisites_of_calc=set(prerequisites))
+    declare_spatial_force_output(
+        system, lambda context, output: output.set_value(
+            forces.from_rows(port.Eval(context).reshape(nb, 6))),
+        prerequisites)
+    system.wrench_body_indices = body_indices
+    return port
+
+
 def declare_spatial_force_output(system, calc, prerequisites, name: str = "spatial_force"):
     """Declare an output port carrying a list of ExternallyAppliedSpatialForce."""
     return system.DeclareAbstractOutputPort(
@@ -51,12 +114,24 @@ class ForceList:
 
     def __init__(self, body_indices):
         self._forces = {}
-        for i in map(int, body_indices):
+        self._order = [int(i) for i in body_indices]
+        for i in self._order:
             F = ExternallyAppliedSpatialForce()
             F.body_index = BodyIndex(int(i))
             F.p_BoBq_B = np.zeros(3)
             F.F_Bq_W = SpatialForce(np.zeros(6))
             self._forces[i] = F
+
+    def from_rows(self, W) -> list:
+        """List for the output port from rows [m_Bo; f] (W) in the order the bodies were
+        given, leaving out the rows that are exactly zero."""
+        out = []
+        for i, row, nonzero in zip(self._order, W, W.any(axis=1).tolist(), strict=True):
+            if nonzero:
+                F = self._forces[i]
+                F.F_Bq_W = SpatialForce(row)
+                out.append(F)
+        return out
 
     def make(self, wrenches) -> list:
         """List for the output port from [(body_index, f_W, m_Bo_W)] (callers leave out

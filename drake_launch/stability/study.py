@@ -30,8 +30,7 @@ def hinge_moment(eq, theta: float) -> float:
         b = ld.bodies[n]
         p = plant.EvalBodyPoseInWorld(pc, b).multiply(b.default_com())
         m += np.cross(p - o, b.default_mass() * g) @ axis
-    forces = ld.systems["force_multiplexer"].get_output_port().Eval(
-        ld.systems["force_multiplexer"].GetMyContextFromRoot(ctx))
+    forces = plant.get_applied_spatial_force_input_port().Eval(pc)
     for F in forces:
         if int(F.body_index) not in idx:
             continue

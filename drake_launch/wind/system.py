@@ -20,7 +20,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
 
-from drake_launch.plant.ports import ForceList, declare_spatial_force_output
+from drake_launch.plant.ports import declare_force_outputs
 
 
 @njit(cache=True)
@@ -77,6 +77,7 @@ class Wind(LeafSystem):
 
     Output ports:
         spatial_force: the wind's force and moment on the module (at Bo, in W).
+        wrenches: the same as [m_Bo; f] rows, in W (`plant.ports.declare_force_outputs`).
     """
 
     def __init__(self, panel_set, hull_k: int, body_index: int, speed: float,
@@ -90,12 +91,11 @@ class Wind(LeafSystem):
         b = math.radians(direction_deg)
         self.wind = np.array([speed * math.cos(b), speed * math.sin(b), 0.0])
         self.q = 0.5 * air_density * drag_coefficient
-        self._out = ForceList([self.body_index])
         self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
         self._vels = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        declare_spatial_force_output(
-            self, self.CalcSpatialForce,
+        declare_force_outputs(
+            self, [self.body_index], self.calc_wrenches,
             [self.input_port_ticket(self._wetted.get_index()),
              self.input_port_ticket(self._vels.get_index())])
 
@@ -112,9 +112,9 @@ class Wind(LeafSystem):
                             np.asarray(V.rotational(), float),
                             np.asarray(V.translational(), float), self.wind, self.q)
 
-    def CalcSpatialForce(self, context, output):
-        W = self.wrench(self._wetted.Eval(context), self._vels.Eval(context))
-        output.set_value(self._out.make([(self.body_index, W[3:], W[:3])]))
+    def calc_wrenches(self, context) -> np.ndarray:
+        """(1, 6) [m_Bo; f] of the wind on the hull, in W."""
+        return self.wrench(self._wetted.Eval(context), self._vels.Eval(context))[None, :]
 
     @staticmethod
     def AddToBuilder(builder, plant, wetted_surface, hull_name, cfg) -> Wind:
