@@ -208,10 +208,9 @@ class AddedMass(LeafSystem):
         self._zero = np.zeros(3)
         # Bodies welded to the world (a held ship) have a zero Jacobian: their wrenches
         # are left out.
-        ctx0 = plant.CreateDefaultContext()
         self._moving = [(r, b) for r, b in enumerate(rows)
                         if np.any(plant.CalcJacobianSpatialVelocity(
-                            ctx0, JacobianWrtVariable.kV, self._frame(b), self._zero,
+                            self._ctx, JacobianWrtVariable.kV, self._frame(b), self._zero,
                             self._world, self._world))]
         # Joint damping (the plant applies it itself): it must enter the solve too, or it
         # would act on the rigid inertia alone. D v with D diagonal over the velocities.

@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 from drake_launch.plant.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario
-from tests.plant.test_ramp_equilibrium import hinge_moment
+from tests.plant.test_ramp_equilibrium import hinge_inertia, hinge_moment
 
 
 def periods(t, y):
@@ -81,18 +81,7 @@ def test_ramp_pitch_period_about_the_hinge():
     d = 1e-4
     C = -(hinge_moment(theta + d, s) - hinge_moment(theta - d, s)) / (2 * d)
     ld = make_launch_diagram(s)
-    lay = ld.layout
-    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
-    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
-         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
-    # Added inertia about the hinge: A0 of pontoon and structure (body axes = ramp axes,
-    # about their centres of mass) seen by the hinge rotation V = [e_y; e_y × r].
-    A = 0.0
-    for h in ld.systems["added_mass"].hulls:
-        rc = r_cm if h.name == "ramp_structure" else p_cm
-        ey = np.array([0.0, 1.0, 0.0])
-        V = np.concatenate([ey, np.cross(ey, rc)])
-        A += V @ h.A0 @ V
+    I, A = hinge_inertia(ld, s)
     expected = 2 * math.pi * math.sqrt((I + A) / C)
     s.initial.ramp_angle_deg = math.degrees(theta) + 0.3
     r = run_launch(launch=make_launch_diagram(s))

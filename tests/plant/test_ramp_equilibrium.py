@@ -46,6 +46,24 @@ def hinge_moment(theta: float, s) -> float:
     return m
 
 
+def hinge_inertia(ld, s) -> tuple[float, float]:
+    """(I, A) about the hinge axis [kg m²]: the rigid inertia of ramp and pontoon (parallel
+    axes from the scenario's inertias and the layout's centres of mass) and the added
+    inertia of pontoon and structure, A0 of each (body axes = ramp axes, about its centre
+    of mass) seen by the hinge rotation V = [e_y; e_y × r]."""
+    lay = ld.layout
+    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
+    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
+         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
+    A = 0.0
+    ey = np.array([0.0, 1.0, 0.0])
+    for h in ld.systems["added_mass"].hulls:
+        rc = r_cm if h.name == "ramp_structure" else p_cm
+        V = np.concatenate([ey, np.cross(ey, rc)])
+        A += V @ h.A0 @ V
+    return I, A
+
+
 def hinge_acceleration(ld, context, theta: float) -> float:
     """The Diagram's angular acceleration of the hinge at angle θ, at rest."""
     pc = ld.plant_context(context)

@@ -20,7 +20,7 @@ from drake_launch.stability.linearize import central_difference, linearize
 from drake_launch.stability.maps import stability_map
 from drake_launch.stability.study import ramp_stability
 from tests.conftest import Ry, make_scenario
-from tests.plant.test_ramp_equilibrium import hinge_moment
+from tests.plant.test_ramp_equilibrium import hinge_inertia, hinge_moment
 
 
 def module_moment(theta, s, station):
@@ -154,16 +154,6 @@ def test_hinge_damper_acts_on_the_whole_inertia():
     c = 6e6
     s = make_scenario(f"ramp.hinge_damping={c}")
     r = ramp_stability(s, None)
-    ld = r["_equilibrium"].launch
-    lay = ld.layout
-    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
-    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
-         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
-    A = 0.0
-    for h in ld.systems["added_mass"].hulls:
-        rc = r_cm if h.name == "ramp_structure" else p_cm
-        ey = np.array([0.0, 1.0, 0.0])
-        V = np.concatenate([ey, np.cross(ey, rc)])
-        A += V @ h.A0 @ V
+    I, A = hinge_inertia(r["_equilibrium"].launch, s)
     K = r["restoring_moment_slope"]
     assert r["pitch_damping_ratio"] == pytest.approx(c / (2 * math.sqrt(K * (I + A))), rel=0.02)
