@@ -324,13 +324,12 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         extra = make(builder, plant, bodies)
         systems[extra.get_name()] = extra
         forces.append(extra)
+    # The package's force systems reach the plant through one per-body sum of their
+    # `wrenches`; forces that come only as lists (a user's own) join it in a multiplexer.
+    with_rows = [f for f in forces if hasattr(f, "wrench_body_indices")]
+    others = [f for f in forces if not hasattr(f, "wrench_body_indices")]
+    wrench_sum = None
     if forces:
-        # The package's force systems reach the plant through one per-body sum of their
-        # `wrenches`; forces that come only as lists (a user's own) join it in a
-        # multiplexer.
-        with_rows = [f for f in forces if hasattr(f, "wrench_body_indices")]
-        others = [f for f in forces if not hasattr(f, "wrench_body_indices")]
-        wrench_sum = None
         to_plant = [f.GetOutputPort("spatial_force") for f in others]
         if with_rows:
             wrench_sum = WrenchSum.AddToBuilder(builder, with_rows)
@@ -345,14 +344,16 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
                 builder.Connect(port, mux.get_input_port(i))
             builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
             systems["force_multiplexer"] = mux
-        prescribed = None
-        if ship_motion is not None:
-            prescribed = (bodies["ship"], ship_motion, s.ship.tracking_frequency)
-        hulls = am_hulls if s.effects.added_mass else []
-        if hulls or prescribed is not None:
-            systems["added_mass"] = AddedMass.AddToBuilder(
-                builder, plant, wrench_sum, others, systems.get("wetted_surface"), hulls,
-                prescribed, systems["waves"])
+    # Outside `if forces`: a prescribed ship must be held on its path even with every
+    # force switched off.
+    prescribed = None
+    if ship_motion is not None:
+        prescribed = (bodies["ship"], ship_motion, s.ship.tracking_frequency)
+    hulls = am_hulls if s.effects.added_mass else []
+    if hulls or prescribed is not None:
+        systems["added_mass"] = AddedMass.AddToBuilder(
+            builder, plant, wrench_sum, others, systems.get("wetted_surface"), hulls,
+            prescribed, systems["waves"])
     diagnostics = {}
     if "node_contact" in systems:
         diagnostics["contact_summary"] = systems["node_contact"].GetOutputPort("contact_summary")

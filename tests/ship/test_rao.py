@@ -97,6 +97,23 @@ def test_ramp_and_module_do_not_push_the_prescribed_ship(tmp_path):
     assert r.summary["water_entry_time"] is not None
 
 
+def test_sailing_ship_keeps_its_path_with_every_force_off():
+    """Forward speed with the ramp locked and every effect off: no force system at all, yet
+    the ship is prescribed (constant speed) and must not fall under gravity."""
+    off = [f"effects.{e}=false" for e in ("hydrostatics", "drag", "contact", "added_mass",
+                                           "slamming", "waves", "wind")]
+    s = make_scenario("ship.forward_speed=2.0", "ramp.lock_angle_deg=26",
+                      "module.present=false", "simulation.duration=1.0", *off)
+    ld = make_launch_diagram(s)
+    assert "added_mass" in ld.systems
+    r = run_launch(launch=ld)
+    p = r.poses["ship"][:, :3, 3]
+    p0 = ld.ship_motion.state(0.0)[0].translation()
+    # Straight and level at 2 m/s astern-ward (-x_W), to 1 mm.
+    np.testing.assert_allclose(p[:, 2], p0[2], atol=1e-3)
+    np.testing.assert_allclose(p[:, 0], p0[0] - 2.0 * r.time, atol=1e-3)
+
+
 def test_table_errors_name_the_file(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("direction_deg,period_s,heave_amp\n0,8,1\n")
