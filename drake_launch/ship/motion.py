@@ -13,7 +13,8 @@ Component i at the moving RAO origin p_R(t) = p_R0 + U t: ζ = a_i r(t) cos(ω_e
 with the encounter frequency ω_e = ω_i − k_i · U and ψ_i = k_i · p_R0 + φ_i; r(t) is the
 waves' start-up ramp. The motion of each degree of freedom is
 x(t) = r(t) Re Σ_i a_i H_i e^{i(ω_e t − ψ_i)}, with the zero-speed table read at the
-encounter period 2π/|ω_e| (the ship responds at the frequency it meets the waves), and
+encounter period 2π/|ω_e| (the ship responds at the frequency it meets the waves; H_i
+conjugated where ω_e < 0, so that the lag is behind the wave as the ship meets it), and
 its first and second time derivatives follow analytically (ramp included). The ship
 frame: R_WS = RollPitchYaw(roll, pitch, yaw) (Drake's extrinsic X-Y-Z), p_WSo = p_WR −
 R_WS p_SR.
@@ -79,7 +80,10 @@ class ShipMotion:
         self.psi = field.kx * self.p_R0[0] + field.ky * self.p_R0[1] + field.phase
         rel = np.degrees(field.direction) - 180.0
         Te = 2 * math.pi / np.maximum(np.abs(self.we), 1e-9)
-        self.H = rao(Te, rel) * O_TO_S  # (n, 6) in S axes
+        H = rao(Te, rel) * O_TO_S  # (n, 6) in S axes
+        # A ship overtaking a component (ω_e < 0) meets ζ = a cos(|ω_e| t + ψ): the table's
+        # lag is behind that, i.e. H conjugated in the e^{i(ω_e t − ψ)} form used here.
+        self.H = np.where(self.we[:, None] < 0.0, H.conj(), H)
         self.a = field.amplitude
         self.aH = self.a[:, None] * self.H
         self.we_powers = np.stack([np.ones_like(self.we), 1j * self.we, -(self.we**2)])

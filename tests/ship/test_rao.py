@@ -84,6 +84,36 @@ def test_hinge_follows_the_table_in_head_seas(tmp_path, speed, T):
         assert min(d, 2 * math.pi - d) < math.radians(1.0), dof
 
 
+def test_ship_overtaking_the_waves_lags_the_wave_it_meets(tmp_path):
+    """Following seas at 15 m/s, faster than the 5.83 s wave (c = 9.1 m/s): the encounter
+    frequency ω − k·U is negative, the ship meets the crests from behind every 9 s. It
+    must respond to the wave as it feels it, ζ(t) at its moving origin, with the table's
+    phase lag behind that (not ahead of it, as a table phase applied at −|ω_e| would)."""
+    table = write_table(tmp_path / "rao.csv")
+    T = 5.83
+    s = rao_scenario(table, "ship.forward_speed=15", f"waves.regular.period={T}",
+                     "waves.regular.direction_deg=180", "module.present=false")
+    ld = make_launch_diagram(s)
+    r = run_launch(launch=ld)
+    w = 2 * math.pi / T
+    k = w**2 / s.environment.gravity
+    we = w - 15.0 * k  # k = −k x̂, U = −15 x̂
+    assert we < 0
+    t = r.time
+    # The wave it meets: the elevation at the RAO origin (the hinge) moving at −15 x̂.
+    p0 = ld.ship_motion.p_R0
+    zeta = np.array([ld.wave_field.elevation(np.array([[p0[0] - 15.0 * ti, p0[1], 0.0]]),
+                                             ti)[0] for ti in t])
+    heave = r.poses["ship"][:, 2, 3] - s.ship.hinge_height
+    H = expected("heave", 0, 2 * math.pi / abs(we))
+    amp_z, lag_z = fit_sinusoid(t, zeta, abs(we))
+    amp_h, lag_h = fit_sinusoid(t, heave, abs(we))
+    assert amp_z == pytest.approx(1.0, rel=1e-3)
+    assert amp_h == pytest.approx(abs(H), rel=0.01)
+    d = (lag_h - lag_z - (-np.angle(H))) % (2 * math.pi)
+    assert min(d, 2 * math.pi - d) < math.radians(1.0)
+
+
 def test_ramp_and_module_do_not_push_the_prescribed_ship(tmp_path):
     table = write_table(tmp_path / "rao.csv")
     s = rao_scenario(table, "simulation.duration=8")
