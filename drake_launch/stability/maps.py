@@ -133,9 +133,15 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
 
 
 def parse_range(text: str) -> list[float]:
-    """'4:10:0.5' → [4, 4.5, ..., 10]; '1,2,5' → [1, 2, 5]."""
+    """'4:10:0.5' → [4, 4.5, ..., 10]; '1,2,5' → [1, 2, 5]. ValueError for anything else
+    (a range needs start:stop:step with step > 0 and stop >= start)."""
     if ":" in text:
-        a, b, c = (float(x) for x in text.split(":"))
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ValueError(f"'{text}': a range is start:stop:step")
+        a, b, c = (float(x) for x in parts)
+        if not (c > 0 and b >= a):
+            raise ValueError(f"'{text}': a range needs step > 0 and stop >= start")
         n = int(math.floor((b - a) / c + 1e-9)) + 1
         return [round(a + i * c, 10) for i in range(n)]
     return [float(x) for x in text.split(",") if x.strip()]

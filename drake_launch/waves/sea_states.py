@@ -112,7 +112,7 @@ def table_components(path, key="waves.table"):
             w = np.array([2 * math.pi * float(r["frequency_hz"]) for r in rows])
         ph = np.radians([float(r["phase_deg"]) for r in rows])
         be = np.radians([float(r["direction_deg"]) for r in rows])
-    except (ValueError, ZeroDivisionError) as exc:
+    except (ValueError, TypeError, ZeroDivisionError) as exc:  # TypeError: a short row
         raise ScenarioError(str(p), key, f"unreadable number in the table: {exc}") from None
     if a.size == 0 or np.any(a < 0) or np.any(w <= 0):
         raise ScenarioError(str(p), key, "amplitudes must be >= 0 and periods > 0, at least "
@@ -130,8 +130,11 @@ def record_components(path, direction_deg: float, max_components: int, key="wave
     if not {"time_s", "elevation_m"} <= set(cols):
         raise ScenarioError(str(p), key, "an elevation record needs the columns time_s, "
                             "elevation_m; found " + ", ".join(cols))
-    t = np.array([float(r["time_s"]) for r in rows])
-    z = np.array([float(r["elevation_m"]) for r in rows])
+    try:
+        t = np.array([float(r["time_s"]) for r in rows])
+        z = np.array([float(r["elevation_m"]) for r in rows])
+    except (ValueError, TypeError) as exc:  # TypeError: a short row
+        raise ScenarioError(str(p), key, f"unreadable number in the record: {exc}") from None
     if t.size < 8 or np.any(np.diff(t) <= 0):
         raise ScenarioError(str(p), key, "time_s must increase, at least 8 samples")
     dt = np.diff(t)

@@ -105,3 +105,12 @@ def test_elevation_record_is_reproduced_at_the_origin(tmp_path, rng):
     f = WaveField(a, w, ph, b)
     got = np.array([f.elevation(np.zeros((1, 3)), tt)[0] for tt in t])
     np.testing.assert_allclose(got, z - z.mean(), atol=1e-9)
+
+
+@pytest.mark.parametrize("body", ["time_s,elevation_m\n0,0.1\n0.5,abc\n",
+                                  "time_s,elevation_m\n0,0.1\n0.5\n"])
+def test_unreadable_record_names_the_file(tmp_path, body):
+    p = tmp_path / "record.csv"
+    p.write_text(body)
+    with pytest.raises(ScenarioError, match="record.csv.*waves.record.*unreadable number"):
+        sea_states.record_components(p, 0.0, 10)
