@@ -8,7 +8,8 @@
 
 Exit status: 0 success; 2 bad input (scenario, override, mesh, arguments), with a message
 naming the file, the key and the allowed range; 3 the simulation diverged (time, body,
-cause); no traceback for either, and no output files from a failed run.
+cause), or `stability` found no converged equilibrium (its report is still written); no
+traceback for either, and no output files from a failed run.
 """
 
 from __future__ import annotations

@@ -47,7 +47,8 @@ class ReleaseHook(LeafSystem):
              self.input_port_ticket(self._vels.get_index())])
 
     def tension(self, poses, vels):
-        """(T [N], f_W on the module [N], hook point in W, reaction point in W)."""
+        """(T [N], f_W on the module [N], hook point p_h, module origin p_Mo, carrier
+        origin p_Co), points in W: the reaction −f acts on the carrier at p_h."""
         Xm, Xc = poses[self.module_index], poses[self.carrier_index]
         Vm, Vc = vels[self.module_index], vels[self.carrier_index]
         Rm, pm = Xm.rotation().matrix(), Xm.translation()

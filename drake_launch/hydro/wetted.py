@@ -43,7 +43,7 @@ class WettedState:
     sub_body: np.ndarray
     wetted_area: np.ndarray
     vertex_depth: np.ndarray = None
-    surface: tuple = None  # in waves: (ζ, ζ_t, ζ_x, ζ_y, c) at the vertices
+    surface: tuple = None  # in waves: (ζ, ζ_t, ζ_x, ζ_y, c, u) at the vertices
 
     def hull(self, k: int) -> WettedPanels:
         """The wetted panels of hull k alone."""

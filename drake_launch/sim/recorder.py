@@ -2,12 +2,15 @@
 
 It has no events of its own: the Simulator's monitor calls `record(context)` after each
 successful step (and at initialization). The step does not have to end on an output
-sample, so the output rate never shortens the integrator's steps, and what `record`
-evaluates at the end of a step (the forward dynamics above all) is what the next step's
-first stage needs anyway, what the recorder evaluates is then what a
-Hermite interpolation needs: the state and its time derivative at every step end. The
-uniform output samples are made from those afterwards (`results.py`). (Drake's own dense
-output was measured to cost more: it changes the step sequence and adds evaluations.)
+sample, so the output rate never shortens the integrator's steps. What the recorder
+evaluates is what a Hermite interpolation needs: the state and its time derivative at
+every step end; the uniform output samples are made from those afterwards (`results.py`).
+That is one full evaluation per step on top of the integrator's: Drake's error-controlled
+step saves the state through a mutable reference first
+(`IntegratorBase::StepOnceErrorControlledAtMost`), which marks the derivatives out of
+date, so the next step's first stage computes them again (about 20 % more evaluations in
+scenario 1; the benchmark counts them). Drake's own dense output was measured to cost
+more: it changes the step sequence and adds evaluations.
 """
 
 from __future__ import annotations
@@ -70,7 +73,7 @@ class LaunchRecorder(LeafSystem):
         self.x.append(np.array(self._state.Eval(context)))
         acc = self._acc.Eval(context)
         self.acc.append(np.array([a.get_coeffs() for a in acc]))
-        # The forward dynamics just evaluated make this a cache read.
+        # The accelerations just evaluated make this a cache read.
         self.xdot.append(self._diagram.EvalTimeDerivatives(root_context).CopyToVector()
                          [self._plant_slice])
         for n, port in self._diag.items():

@@ -14,7 +14,8 @@ class Waves(LeafSystem):
     Output ports:
         wave_field: ``WaveSnapshot`` (the :class:`WaveField` with the context time), which
             the force systems evaluate at their own points (elevation, water velocity,
-            dynamic pressure), vectorised over points × components. Depends on time only.
+            dynamic pressure), vectorised over points × components. Depends on time only (on
+            nothing in still water).
     """
 
     def __init__(self, field: WaveField):
