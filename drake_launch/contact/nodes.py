@@ -76,17 +76,6 @@ class ContactPair:
     patch: Patch
 
 
-@dataclasses.dataclass
-class PairForces:
-    """Result of one pair at one instant (W)."""
-
-    p_WN: np.ndarray  # (n, 3) node positions
-    active: np.ndarray  # (n,) bool
-    penetration: np.ndarray  # (n,) Δs, 0 where inactive
-    normal: np.ndarray  # (n,) N ≥ 0
-    f_W: np.ndarray  # (n, 3) force on the node body at each node
-
-
 @njit(cache=True)
 def _contact_kernel(nodes, node_pair, pair_a, pair_b, pair_R_BP, pair_p_BP, pair_box,
                     R, p, w, v, E, Rmax, c, mu, vreg):
@@ -203,10 +192,3 @@ class ContactModel:
                                self.pair_R_BP, self.pair_p_BP, self.pair_box, R, p, w, v,
                                law.stiffness, law.max_force, law.damping, law.friction,
                                law.regularisation_speed)
-
-    def pair_forces(self, k: int, results) -> PairForces:
-        """Per-node results of pair k from `evaluate`'s output."""
-        p_WN, active, pen, N, f, _ = results
-        sel = self.node_pair == k
-        return PairForces(p_WN=p_WN[sel], active=active[sel], penetration=pen[sel],
-                          normal=N[sel], f_W=f[sel])

@@ -44,20 +44,17 @@ class RampStop(LeafSystem):
     """
 
     def __init__(self, state_size, q_index, v_index, ramp_index, ship_index,
-                 lower, upper, k, c, fixed_axis_W=None):
+                 lower, upper, k, c):
         """Args:
             state_size: nq + nv of the plant.
             q_index, v_index: the hinge's position and velocity entries in [q; v].
             ramp_index, ship_index: BodyIndex (int) of ramp and ship.
             lower, upper: θ_min, θ_max [rad]; k [N m/rad], c [N m s/rad]: stop law.
-            fixed_axis_W: the hinge axis in W when the ship cannot move (then the poses
-                are not read).
         """
         super().__init__()
         self.q_index, self.v_index = q_index, v_index
         self.ramp_index, self.ship_index = ramp_index, ship_index
         self.lower, self.upper, self.k, self.c = lower, upper, k, c
-        self._axis = None if fixed_axis_W is None else np.asarray(fixed_axis_W, float)
         self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
@@ -77,8 +74,7 @@ class RampStop(LeafSystem):
         W = np.zeros((2, 6))
         tau = self._torque(context)
         if tau != 0.0:
-            axis_W = self._axis if self._axis is not None else \
-                self._poses.Eval(context)[self.ship_index].GetAsMatrix34()[:, 1]
+            axis_W = self._poses.Eval(context)[self.ship_index].GetAsMatrix34()[:, 1]  # y_S
             W[0, :3] = tau * axis_W
             W[1, :3] = -W[0, :3]
         return W
@@ -87,14 +83,13 @@ class RampStop(LeafSystem):
         output.SetAtIndex(0, self._torque(context))
 
     @staticmethod
-    def AddToBuilder(builder, plant, hinge, ramp_index, ship_index, lower, upper, k, c,
-                     fixed_axis_W=None):
+    def AddToBuilder(builder, plant, hinge, ramp_index, ship_index, lower, upper, k, c):
         """Wire a stop on the revolute joint ``hinge`` of ``plant``."""
         sys = builder.AddNamedSystem(
             "ramp_stop",
             RampStop(plant.num_multibody_states(), hinge.position_start(),
                      plant.num_positions() + hinge.velocity_start(), ramp_index, ship_index,
-                     lower, upper, k, c, fixed_axis_W),
+                     lower, upper, k, c),
         )
         builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
         builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))

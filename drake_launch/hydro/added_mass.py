@@ -66,13 +66,6 @@ class AddedMassHull:
     area_index: int
 
 
-def kirchhoff_bias(A: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """C_A(V) V = [ω × h_r + v × h_t; ω × h_t] with h = A V (body frame, [rot; trans])."""
-    h = A @ V
-    w, v = V[:3], V[3:]
-    return np.concatenate([cross3(w, h[:3]) + cross3(v, h[3:]), cross3(w, h[3:])])
-
-
 @njit(cache=True)
 def _cross(a, b):
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],

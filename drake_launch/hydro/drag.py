@@ -109,7 +109,7 @@ class PanelDrag(LeafSystem):
 
     def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
         """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W."""
-        w, v = self._w.copy(), self._v.copy()
+        w, v = self._w, self._v  # filled in place; the kernel keeps nothing
         velocity_arrays(vels, self.body_indices, w, v)
         P = ws.panels
         if ws.surface is None:

@@ -459,25 +459,6 @@ def hull_wetted_areas(V_W, depth_v, faces, face_body, nb):
 
 
 @njit(cache=True)
-def advance_poses(R, p, w, v, h):
-    """Poses after a time h of motion at constant spatial velocity (w, v at the origin):
-    R' = exp(h [w]×) R (Rodrigues), p' = p + h v; all bodies (nb, ...)."""
-    Rn = np.empty_like(R)
-    pn = p + h * v
-    for k in range(R.shape[0]):
-        wn = np.sqrt(w[k, 0] ** 2 + w[k, 1] ** 2 + w[k, 2] ** 2)
-        th = wn * h
-        if abs(th) < 1e-14:
-            Rn[k] = R[k]
-            continue
-        kx, ky, kz = w[k, 0] / wn, w[k, 1] / wn, w[k, 2] / wn
-        K = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
-        E = np.eye(3) + np.sin(th) * K + (1.0 - np.cos(th)) * (K @ K)
-        Rn[k] = E @ R[k]
-    return Rn, pn
-
-
-@njit(cache=True)
 def wetted_area_rate(V_W, vertex_body, faces, face_body, p, w, v, depth, zt, zx, zy, h):
     """(nb,) dS_wet/dt of each hull: the central difference of the wetted areas with every
     vertex moved by ±h along its rigid-body velocity v_i = v_b + ω_b × (V_i − p_b) and its

@@ -85,13 +85,14 @@ class Slamming(LeafSystem):
         wrenches: [m_Bo; f] of each hull in turn (6 per hull, W).
     """
 
-    def __init__(self, bodies, hulls):
-        """``bodies``: the HydroBody list of `WettedSurface` (area order); ``hulls``: the
-        AddedMassHull list (A0, S0, reference points), one per body, same order."""
+    def __init__(self, bodies, hulls, panel_set: PanelSet):
+        """``bodies``, ``panel_set``: the HydroBody list (area order) and the panel set of
+        `WettedSurface`; ``hulls``: the AddedMassHull list (A0, S0, reference points), one
+        per body, same order."""
         super().__init__()
         self.bodies = list(bodies)
         self.hulls = list(hulls)
-        self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
+        self.panel_set = panel_set
         self.body_indices = [b.body_index for b in self.bodies]
         self._S0 = np.array([h.S0 for h in self.hulls], float)
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
@@ -118,8 +119,7 @@ class Slamming(LeafSystem):
         """Ṡ of every hull [m²/s] (module docstring; `panels.wetted_area_rate`)."""
         ps = self.panel_set
         if ws.surface is None:
-            z = self._zeros if self._zeros.size == ws.V_W.shape[0] else np.zeros(len(ws.V_W))
-            zt = zx = zy = z
+            zt = zx = zy = self._zeros  # still water: a flat, fixed surface
         else:
             _, zt, zx, zy, _, _ = ws.surface
         return wetted_area_rate(ws.V_W, ps.vertex_body, ps.faces, ps.face_body, ws.p, w, v,
@@ -153,7 +153,8 @@ class Slamming(LeafSystem):
 
     @staticmethod
     def AddToBuilder(builder, plant, waves, wetted_surface, hulls) -> Slamming:
-        sys = builder.AddNamedSystem("slamming", Slamming(wetted_surface.bodies, hulls))
+        sys = builder.AddNamedSystem("slamming", Slamming(
+            wetted_surface.bodies, hulls, wetted_surface.panel_set))
         builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
                         sys.GetInputPort("wetted_surface"))
         builder.Connect(plant.get_body_spatial_velocities_output_port(),

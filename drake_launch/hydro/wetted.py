@@ -45,18 +45,6 @@ class WettedState:
     vertex_depth: np.ndarray = None
     surface: tuple = None  # in waves: (ζ, ζ_t, ζ_x, ζ_y, c, u) at the vertices
 
-    def hull(self, k: int) -> WettedPanels:
-        """The wetted panels of hull k alone."""
-        sel_p = self.panel_body == k
-        rows = np.flatnonzero(sel_p)
-        remap = -np.ones(self.panel_body.size, np.int64)
-        remap[rows] = np.arange(rows.size)
-        sel_s = self.sub_body == k
-        P = self.panels
-        return WettedPanels(P.sub_vertices[sel_s], P.sub_depths[sel_s],
-                            P.sub_area_vectors[sel_s], remap[P.sub_panel[sel_s]],
-                            P.panel_index[sel_p], P.wetted_area[sel_p],
-                            P.wetted_centroid[sel_p], P.unit_normal[sel_p])
 
 
 def wet_hulls(panel_set: PanelSet, bodies: list, R: np.ndarray, p: np.ndarray,

@@ -277,8 +277,7 @@ def make_launch_diagram(s: Scenario, extra_forces=()) -> LaunchDiagram:
         systems["ramp_stop"] = RampStop.AddToBuilder(
             builder, plant, hinge, idx["ramp"], idx["ship"],
             math.radians(s.ramp.min_angle_deg), math.radians(s.ramp.max_angle_deg),
-            s.ramp.stop_stiffness, s.ramp.stop_damping,
-            fixed_axis_W=np.array([0.0, 1.0, 0.0]) if ship_held else None)
+            s.ramp.stop_stiffness, s.ramp.stop_damping)
         forces.append(systems["ramp_stop"])
     am_hulls = []
     if (s.effects.added_mass or s.effects.slamming) and "wetted_surface" in systems:

@@ -25,25 +25,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from drake_launch.plant.ports import cross3
 from drake_launch.ship.rao import RaoTable
 from drake_launch.waves.field import WaveField
 
 O_TO_S = np.array([-1.0, -1.0, 1.0, -1.0, -1.0, 1.0])
-
-
-def ramp_derivatives(field: WaveField, t: float):
-    """(r, ṙ, r̈) of the start-up ramp r(t) = ½ (1 − cos(π t/T)) for t < T."""
-    T = field.ramp_time
-    if T <= 0.0 or t >= T:
-        return 1.0, 0.0, 0.0
-    if t <= 0.0:
-        return 0.0, 0.0, 0.0
-    c, s = math.cos(math.pi * t / T), math.sin(math.pi * t / T)
-    w = math.pi / T
-    return 0.5 * (1 - c), 0.5 * w * s, 0.5 * w * w * c
 
 
 def _N(rpy, rpy_dt):
@@ -65,7 +53,6 @@ class ShipMotion:
                  forward_speed: float):
         self.field = field
         self.p_SR = np.asarray(p_SR_S, float)
-        self.X_WS0 = X_WS0
         self.U = np.array([-forward_speed, 0.0, 0.0])
         self.p_R0 = X_WS0.multiply(self.p_SR)
         self.R_WS0 = X_WS0.rotation().matrix()
@@ -94,7 +81,7 @@ class ShipMotion:
         if self.a.size == 0:
             z = np.zeros(6)
             return z, z.copy(), z.copy()
-        r, rd, rdd = ramp_derivatives(self.field, t)
+        r, rd, rdd = self.field.ramp_derivatives(t)
         e = np.exp(1j * (self.we * t - self.psi))  # (n,)
         f, fd, fdd = (self.we_powers * e) @ self.aH  # Σ (1, iω, −ω²) e a H
         x = r * f.real
@@ -118,11 +105,6 @@ class ShipMotion:
         p_So = p_R - r
         v_So = v_R - cross3(w, r)
         a_So = a_R - cross3(alpha, r) - cross3(w, cross3(w, r))
-        X = RigidTransform(pydrake_rotation(R), p_So)
+        X = RigidTransform(RotationMatrix(R), p_So)
         return X, np.concatenate([w, v_So]), np.concatenate([alpha, a_So])
 
-
-def pydrake_rotation(R: np.ndarray):
-    from pydrake.math import RotationMatrix
-
-    return RotationMatrix(R)

@@ -61,8 +61,6 @@ class RaoTable:
         j = np.clip(np.searchsorted(self.periods, T, side="right") - 1, 0,
                     len(self.periods) - 2)
         if len(self.periods) == 1:
-            j = np.zeros_like(j)
-            wt = np.zeros_like(T)
             H0, H1 = HH[i, 0], HH[i + 1, 0]
             return (1 - wb)[:, None] * H0 + wb[:, None] * H1
         wt = (T - self.periods[j]) / (self.periods[j + 1] - self.periods[j])

@@ -105,11 +105,18 @@ class WaveField:
 
     def ramp_factor(self, t: float) -> float:
         """Start-up factor on all amplitudes: ½(1 − cos(π t/T)) for t < T, else 1."""
-        if self.ramp_time <= 0.0 or t >= self.ramp_time:
-            return 1.0
+        return self.ramp_derivatives(t)[0]
+
+    def ramp_derivatives(self, t: float) -> tuple[float, float, float]:
+        """(r, ṙ, r̈) of the start-up factor r(t) = ½(1 − cos(π t/T)) for t < T, else 1."""
+        T = self.ramp_time
+        if T <= 0.0 or t >= T:
+            return 1.0, 0.0, 0.0
         if t <= 0.0:
-            return 0.0
-        return 0.5 * (1.0 - math.cos(math.pi * t / self.ramp_time))
+            return 0.0, 0.0, 0.0
+        w = math.pi / T
+        c = math.cos(math.pi * t / T)
+        return 0.5 * (1.0 - c), 0.5 * w * math.sin(math.pi * t / T), 0.5 * w * w * c
 
     # -- kinematics (compiled: waves/kernels.py) --------------------------------------
     def _args(self, t: float):

@@ -24,10 +24,11 @@ from drake_launch.plant.ports import declare_force_outputs
 
 
 @njit(cache=True)
-def _wind_kernel(V_W, faces, f0, f1, area, S_W, n_W, wet_index, wet_area, wet_cent,
+def _wind_kernel(V_W, faces, f0, f1, area, n_W, wet_index, wet_area, wet_cent,
                  p, w, v, wind, q):
     """Wrench [m_Bo; f] of the wind on faces f0 … f1 − 1 of one body (module docstring);
-    q = ½ ρ_air C_D. wet_index/wet_area/wet_cent: the wetted panels (global face index)."""
+    q = ½ ρ_air C_D. n_W: unit normals of those faces (row f − f0). wet_index/wet_area/
+    wet_cent: the wetted panels (global face index)."""
     nf = f1 - f0
     A_wet = np.zeros(nf)
     C_wet = np.zeros((nf, 3))
@@ -53,7 +54,7 @@ def _wind_kernel(V_W, faces, f0, f1, area, S_W, n_W, wet_index, wet_area, wet_ce
         ux = wind[0] - (v[0] + w[1] * rz - w[2] * ry)
         uy = wind[1] - (v[1] + w[2] * rx - w[0] * rz)
         uz = wind[2] - (v[2] + w[0] * ry - w[1] * rx)
-        nx, ny, nz = n_W[f, 0], n_W[f, 1], n_W[f, 2]
+        nx, ny, nz = n_W[f - f0, 0], n_W[f - f0, 1], n_W[f - f0, 2]
         un = ux * nx + uy * ny + uz * nz
         if un >= 0.0:
             continue
@@ -102,15 +103,12 @@ class Wind(LeafSystem):
     def wrench(self, ws, vels) -> np.ndarray:
         """[m_Bo; f] of the wind on the hull, in W."""
         ps = self.panel_set
-        V = vels[self.body_index]
-        R = ws.R[self.k]
-        S_W = ps.S_B @ R.T
-        n_W = ps.n_B @ R.T
+        V = vels[self.body_index].get_coeffs()
+        n_W = ps.n_B[self.f0:self.f1] @ ws.R[self.k].T  # this hull's faces only
         P = ws.panels
-        return _wind_kernel(ws.V_W, ps.faces, self.f0, self.f1, ps.area, S_W, n_W,
+        return _wind_kernel(ws.V_W, ps.faces, self.f0, self.f1, ps.area, n_W,
                             P.panel_index, P.wetted_area, P.wetted_centroid, ws.p[self.k],
-                            np.asarray(V.rotational(), float),
-                            np.asarray(V.translational(), float), self.wind, self.q)
+                            V[:3], V[3:], self.wind, self.q)
 
     def calc_wrenches(self, context) -> np.ndarray:
         """(1, 6) [m_Bo; f] of the wind on the hull, in W."""
