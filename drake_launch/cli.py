@@ -128,13 +128,15 @@ def _add_stability_parser(sub):
                     help="pontoon volumes of the map [m^3] (default 30:70:10)")
     st.add_argument("--workers", type=int, default=2,
                     help="Dask worker processes for the map (default 2)")
+    st.add_argument("--no-progress", action="store_true",
+                    help="hide the map's progress bar")
     return st
 
 
 def _cmd_stability(args) -> int:
     import json
 
-    from drake_launch.output.write import atomic_write_bytes, atomic_write_text
+    from drake_launch.output.write import atomic_write_bytes, atomic_write_text, jsonable
     from drake_launch.scenario.load import load_scenario
     from drake_launch.stability.maps import map_pngs, parse_range, rows_csv, stability_map
     from drake_launch.stability.study import ramp_stability
@@ -152,7 +154,7 @@ def _cmd_stability(args) -> int:
         except ValueError as exc:
             raise DrakeLaunchError(f"bad map range: {exc}") from None
         rows = stability_map(s, hs, stations, vols, args.sea_level, workers=args.workers,
-                             progress=not getattr(args, "no_progress", False))
+                             progress=not args.no_progress)
         out.mkdir(parents=True, exist_ok=True)
         atomic_write_text(out / "stability_map.csv", rows_csv(rows))
         for name, data in map_pngs(rows, s.name).items():
@@ -165,7 +167,7 @@ def _cmd_stability(args) -> int:
                        args.pontoon_volume)
     report = {k: v for k, v in r.items() if not k.startswith("_")}
     out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out / "stability.json", json.dumps(_plain(report), indent=2) + "\n")
+    atomic_write_text(out / "stability.json", json.dumps(jsonable(report), indent=2) + "\n")
     where = "ramp alone" if args.station is None else f"module at {args.station:g} m"
     print(f"{s.name}, {where}, hinge {report['hinge_height_above_water']:.2f} m above water: "
           f"equilibrium {report['equilibrium_angle_deg']:.3f} deg"
@@ -176,20 +178,6 @@ def _cmd_stability(args) -> int:
           f"{'stable' if report['stable'] else 'UNSTABLE'} ({report['linearisation']['method']})")
     print(f"  wrote {out / 'stability.json'}")
     return 0 if report["converged"] else 3
-
-
-def _plain(x):
-    import numpy as np
-
-    if isinstance(x, dict):
-        return {k: _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.bool_):
-        return bool(x)
-    return x
 
 
 def _cmd_run(args) -> int:

@@ -32,7 +32,8 @@ def outline_times(t: np.ndarray, interval: float, start: float = 0.0) -> np.ndar
     return np.unique(idx)
 
 
-def _png(fig) -> bytes:
+def png_bytes(fig) -> bytes:
+    """The figure as PNG bytes (120 dpi), the figure closed."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120)
     import matplotlib.pyplot as plt
@@ -57,7 +58,7 @@ def _two_panels(t, top, top_label, bottom, bottom_label, title) -> bytes:
         ax.grid(alpha=0.3)
     axs[0].set_title(title)
     fig.tight_layout()
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def render_figures(result) -> dict[str, bytes]:
@@ -129,7 +130,7 @@ def render_figures(result) -> dict[str, bytes]:
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    out["fig6_outlines.png"] = _png(fig)
+    out["fig6_outlines.png"] = png_bytes(fig)
 
     out["fig7_accelerations.png"] = _two_panels(
         t, [("a_x", c["module_ax"]), ("a_z", c["module_az"])], "acceleration [m/s²]",

@@ -80,12 +80,13 @@ def trajectory_npz(result) -> bytes:
     return buf.getvalue()
 
 
-def _jsonable(x):
+def jsonable(x):
+    """``x`` with numpy scalars turned into Python ones, for json.dumps."""
     if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
+        return {k: jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, (np.floating, np.integer)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
         return x.item()
     return x
 
@@ -98,7 +99,7 @@ def write_outputs(result, out_dir, figures: bool | None = None) -> dict:
     written = {}
     items = {
         "timeseries.csv": timeseries_csv(result.columns),
-        "summary.json": json.dumps(_jsonable(result.summary), indent=2) + "\n",
+        "summary.json": json.dumps(jsonable(result.summary), indent=2) + "\n",
         "scenario_resolved.yaml": dump_scenario(result.scenario),
     }
     want_figs = result.scenario.output.figures if figures is None else figures

@@ -85,6 +85,8 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from drake_launch.output.figures import png_bytes
+
     out = {}
     stations = sorted({r["module_station"] for r in rows}, key=lambda v: -1 if v is None else v)
     for st in stations:
@@ -124,11 +126,8 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
         ax.set_ylabel("pontoon volume [m³]")
         ax.legend(loc="upper left", fontsize=8, framealpha=0.8)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=120)
-        plt.close(fig)
         key = "ramp_alone" if st is None else f"station_{st:g}m"
-        out[f"stability_map_{key}.png"] = buf.getvalue()
+        out[f"stability_map_{key}.png"] = png_bytes(fig)
     return out
 
 

@@ -64,7 +64,7 @@ def ramp_stability(s, station=None, hinge_height=None, sea_level=0.0, pontoon_vo
         v = np.abs(mode.vector)
         return max(v[j_theta], v[j_rate]) / max(v.max(), 1e-300)
 
-    live = [m for m in ms if abs(m.eigenvalue) > 1e-6]
+    live = [m for m in ms if m.damping_ratio is not None]  # not neutral (`modes`)
     pitch = max(live, key=share) if live else None
     stop = ld.systems["ramp_stop"].GetOutputPort("stop_torque").Eval(
         ld.systems["ramp_stop"].GetMyContextFromRoot(ctx))[0]
