@@ -119,8 +119,8 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
     zy = np.zeros(n)
     corr = np.zeros(n)
     u = np.zeros((n, 3))
-    C = np.empty((n, m))
-    S = np.empty((n, m))
+    C = np.empty(m)  # cos θ_j, sin θ_j of the point in hand (scratch, reused per point)
+    S = np.empty(m)
     c0 = phase - w * t
     aw = a * w
     kk = np.where(k > 0, k, 1.0)
@@ -136,8 +136,8 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
         s_y = 0.0
         for j in range(m):
             s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
-            C[i, j] = c
-            S[i, j] = s
+            C[j] = c
+            S[j] = s
             s0 += a[j] * c
             s_t += aw[j] * s
             s_x -= akx[j] * s
@@ -153,24 +153,24 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
         uz = 0.0
         if zs == 0.0 and h <= 0.0:  # on or above the surface, deep water: profiles are 1
             for j in range(m):
-                pd += a[j] * C[i, j]
-                ux += aw[j] * C[i, j] * ekx[j]
-                uy += aw[j] * C[i, j] * eky[j]
-                uz += aw[j] * S[i, j]
+                pd += a[j] * C[j]
+                ux += aw[j] * C[j] * ekx[j]
+                uy += aw[j] * C[j] * eky[j]
+                uz += aw[j] * S[j]
         elif h <= 0.0:  # deep water: all three profiles are e^{k z'}
             for j in range(m):
                 E = _exp_neg(k[j] * zs)
-                pd += a[j] * E * C[i, j]
-                ux += aw[j] * E * C[i, j] * ekx[j]
-                uy += aw[j] * E * C[i, j] * eky[j]
-                uz += aw[j] * E * S[i, j]
+                pd += a[j] * E * C[j]
+                ux += aw[j] * E * C[j] * ekx[j]
+                uy += aw[j] * E * C[j] * eky[j]
+                uz += aw[j] * E * S[j]
         else:
             for j in range(m):
                 fp, fc, fs = _profiles(k[j], zs, h)
-                pd += a[j] * fp * C[i, j]
-                ux += aw[j] * fc * C[i, j] * ekx[j]
-                uy += aw[j] * fc * C[i, j] * eky[j]
-                uz += aw[j] * fs * S[i, j]
+                pd += a[j] * fp * C[j]
+                ux += aw[j] * fc * C[j] * ekx[j]
+                uy += aw[j] * fc * C[j] * eky[j]
+                uz += aw[j] * fs * S[j]
         if z < s0:
             corr[i] = rho_g * (pd - s0)
         u[i, 0] = ux
