@@ -120,29 +120,30 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
     context = ld.create_context()
     theta0 = math.radians(s.initial.ramp_angle_deg)
     has_module = "module" in ld.bodies
-    guess = {"m": np.zeros(0)}
+    guess = np.zeros(0)
     if has_module:
         pc = ld.plant_context(context)
         X_RM = (ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["ramp"]).inverse()
                 @ ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]))
-        guess["m"] = np.array([X_RM.translation()[0], X_RM.translation()[2], 0.0])
+        guess = np.array([X_RM.translation()[0], X_RM.translation()[2], 0.0])
 
     def module_at(theta, m0):
-        """The module's (s, n, φ) in equilibrium on the ramp at θ from the guess m0, or
-        None if not found."""
+        """(m, residual at [θ, m]): the module's (s, n, φ) in equilibrium on the ramp at θ
+        from the guess m0, or (None, None) if not found."""
         if not has_module:
-            return np.zeros(0)
+            return np.zeros(0), _residual(ld, context, np.r_[theta])
         sol = root(lambda m: _residual(ld, context, np.r_[theta, m])[1:], m0,
                    method="hybr", options=dict(xtol=1e-13, maxfev=200))
-        if np.max(np.abs(_residual(ld, context, np.r_[theta, sol.x])[1:])) < 1e-6:
-            return sol.x
-        return None
+        r = _residual(ld, context, np.r_[theta, sol.x])
+        if np.max(np.abs(r[1:])) < 1e-6:
+            return sol.x, r
+        return None, None
 
     def hinge(theta, m0):
-        m = module_at(theta, m0)
+        m, r = module_at(theta, m0)
         if m is None:
             return math.nan, None
-        return _residual(ld, context, np.r_[theta, m])[0], m
+        return r[0], m
 
     lo = math.radians(s.ramp.min_angle_deg - 3.0)
     hi = math.radians(s.ramp.max_angle_deg + 3.0)
@@ -152,8 +153,9 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
     # Two monotone sweeps outwards from the initial angle, each continuing the module's
     # rest from its neighbour (the module's rest changes smoothly with θ).
     start = int(np.argmin(np.abs(grid - theta0)))
-    for sweep in (range(start, grid.size), range(start, -1, -1)):
-        m_prev = guess["m"]
+    for sweep in (range(start, grid.size), range(start - 1, -1, -1)):
+        # The downward sweep goes on from the start's solution (solved by the first).
+        m_prev = guess if sweep.start == start or sols[start] is None else sols[start]
         for i in sweep:
             values[i], m = hinge(grid[i], m_prev)
             if m is not None:
@@ -176,10 +178,10 @@ def find_equilibrium(s, launch: LaunchDiagram | None = None, tol: float = 1e-9) 
     if not candidates:
         finite = np.where(np.isfinite(values), np.abs(values), np.inf)
         i = int(np.argmin(finite))
-        theta, m0 = grid[i], sols[i] if sols[i] is not None else guess["m"]
+        theta, m0 = grid[i], sols[i] if sols[i] is not None else guess
     else:
         theta, m0 = min(candidates, key=lambda c: abs(c[0] - theta0))
-    m = module_at(theta, m0) if has_module else np.zeros(0)
+    m = module_at(theta, m0)[0] if has_module else np.zeros(0)
     if m is None:
         m = m0
     u = np.r_[theta, m]
