@@ -16,7 +16,9 @@ the Diagram, after the plant's; when that evaluation is at the expected time and
 every record, the body accelerations and the generalized accelerations v̇ are cache reads
 of the evaluation in hand (`DoCalcTimeDerivatives` → `_append`). q̇ = N(q) v is the plant's
 own map. The last step end, which no further step evaluates, is recorded by a full
-evaluation (`finish`), as is any step end recorded outside a simulation (`record`).
+evaluation (`finish`), as is any step end recorded outside a simulation (`record`) and
+one that the next step does not start by evaluating (Drake's velocity-implicit Euler:
+`expect` finds it still waiting and evaluates a scratch context at its time and state).
 Recording from the monitor instead cost one full evaluation per step (about 20 % of a
 run in scenario 1); Drake's own dense output costs more still (it changes the step
 sequence and adds evaluations).
@@ -69,7 +71,10 @@ class LaunchRecorder(LeafSystem):
     def clear(self):
         self.t, self.x, self.xdot, self.acc = [], [], [], []
         self.diag = {n: [] for n in self._diag}
-        self._expected = None  # (t, x) of the step end to record at its next evaluation
+        # (t, plant state, Diagram continuous state) of the step end to record at its
+        # next evaluation; a scratch Diagram context for a step end never evaluated.
+        self._expected = None
+        self._scratch = None
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         derivatives.get_mutable_vector().SetAtIndex(0, 0.0)
@@ -83,12 +88,28 @@ class LaunchRecorder(LeafSystem):
     def expect(self, root_context):
         """Record the step end at ``root_context`` (its time and state) when the Diagram
         is next evaluated there: the next step's first stage (module docstring). A step
-        end still waiting is recorded first, by a full evaluation (cannot happen within a
-        simulation, where every step starts with that evaluation)."""
+        end still waiting, which an integrator that does not start its steps with that
+        evaluation leaves (Drake's velocity-implicit Euler), is recorded first by a full
+        evaluation at its saved time and state (`_record_pending`)."""
         if self._expected is not None:
-            raise RuntimeError("recorder: a step end was not recorded before the next one")
+            self._record_pending(root_context)
         context = self.GetMyContextFromRoot(root_context)
-        self._expected = (context.get_time(), np.array(self._state.Eval(context)))
+        self._expected = (context.get_time(), np.array(self._state.Eval(context)),
+                          root_context.get_continuous_state_vector().CopyToVector())
+
+    def _record_pending(self, root_context):
+        """Record the waiting step end by a full evaluation of a scratch copy of the
+        Diagram's context set to the step end's time and continuous state (the discrete
+        and abstract states, unchanged within a step, are taken from ``root_context``)."""
+        t, _, xc = self._expected
+        self._expected = None
+        if self._scratch is None:
+            self._scratch = root_context.Clone()
+        scratch = self._scratch
+        scratch.SetTimeStateAndParametersFrom(root_context)
+        scratch.SetTime(t)
+        scratch.SetContinuousState(xc)
+        self.record(scratch)
 
     def finish(self, root_context):
         """Record the step end still waiting (the last of a simulation) by a full
