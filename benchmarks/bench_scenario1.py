@@ -40,6 +40,8 @@ def per_system_cost(ld, states, repeat=50):
     for name, sys_ in ld.systems.items():
         if hasattr(sys_, "_calc_cache"):  # the work sits in a cache shared by two ports
             calcs[name] = (None, "_calc_cache")
+        elif hasattr(sys_, "_calc_solution"):  # the added-mass solve's cache entry
+            calcs[name] = (None, "_calc_solution")
         elif hasattr(sys_, "calc_wrenches"):  # returns the wrench rows, no output
             calcs[name] = ("", "calc_wrenches")
         elif name == "wrench_sum":

@@ -3,12 +3,13 @@
 It assembles and computes nothing itself: the plant (`model.plant.build_plant`), then each
 effect of `effects.EFFECTS` that its ``from_scenario`` finds present, the per-body wrench
 sum of the force systems (`forces.wrench_sum.WrenchSum`, feeding the plant's
-`applied_spatial_force` input), the added-mass solve (`hydro.added_mass.AddedMass`, on the
-plant's `applied_generalized_force` input) and the recorder:
+`applied_spatial_force` input only when there is no added-mass solve), the added-mass solve
+(`hydro.added_mass.AddedMass`, on the plant's `applied_generalized_force` input: its τ
+carries every force, so the plant is not handed the wrenches twice) and the recorder:
 
     waves ─► wetted_surface ─► hydrostatics, panel_drag, slamming, wind ─┐
     plant ─► node_contact, ramp_stop, release_hook, ship_damping ────────┴─► wrench_sum
-    wrench_sum ─► plant (spatial forces);  wrench_sum ─► added_mass ─► plant (τ)
+    wrench_sum ─► added_mass ─► plant (τ)   (no added mass: wrench_sum ─► plant)
     every system's records ─► recorder
 """
 
@@ -39,6 +40,7 @@ class LaunchDiagram:
     model: PlantModel  # the plant, its bodies and the scenario's geometry
     diagram: object
     systems: dict  # name -> LeafSystem (waves, wetted_surface, hydrostatics, ...)
+    force_ports: tuple = ()  # the `spatial_force` outputs of all forces (wrench sum first)
 
     scenario = property(lambda self: self.model.scenario)
     layout = property(lambda self: self.model.layout)
@@ -107,34 +109,43 @@ class LaunchDiagram:
             pc, module, SpatialVelocity(w_c + np.asarray(mi.angular_velocity, float),
                                         v_carry + np.asarray(mi.velocity, float)))
 
+    def applied_spatial_forces(self, root_context) -> list:
+        """Every ExternallyAppliedSpatialForce of the force systems at ``root_context``
+        (what the plant's `applied_spatial_force` would receive; with an added-mass solve
+        the plant gets them through its τ instead)."""
+        return [F for port in self.force_ports
+                for F in port.Eval(port.get_system().GetMyContextFromRoot(root_context))]
+
     def ramp_angle(self, plant_context) -> float:
         """θ [rad] of the ramp relative to the ship (CONVENTIONS.md)."""
         return ramp_angle(self.model, plant_context)
 
 
-def _connect_forces(builder, plant, forces):
-    """Feed the force systems to the plant: their `wrenches` through one per-body
-    `WrenchSum`; forces that come only as `spatial_force` lists (a user's own) beside it
-    through a multiplexer. Returns (wrench_sum or None, the list-only systems, the
-    multiplexer or None)."""
+def _connect_forces(builder, plant, forces, to_plant: bool):
+    """Sum the force systems' `wrenches` per body in one `WrenchSum`; forces that come only
+    as `spatial_force` lists (a user's own) stay lists. With ``to_plant`` (no added-mass
+    solve, which otherwise hands the plant every force through τ) both feed the plant's
+    `applied_spatial_force`, through a multiplexer if more than one. Returns (wrench_sum or
+    None, the list-only systems, the multiplexer or None, the `spatial_force` ports of
+    all forces)."""
     with_rows = [f for f in forces if hasattr(f, "wrench_body_indices")]
     others = [f for f in forces if not hasattr(f, "wrench_body_indices")]
-    if not forces:
-        return None, others, None
-    to_plant = [f.GetOutputPort("spatial_force") for f in others]
+    ports = [f.GetOutputPort("spatial_force") for f in others]
     wrench_sum = WrenchSum.AddToBuilder(builder, with_rows) if with_rows else None
     if wrench_sum is not None:
-        to_plant.insert(0, wrench_sum.GetOutputPort("spatial_force"))
+        ports.insert(0, wrench_sum.GetOutputPort("spatial_force"))
     mux = None
-    if len(to_plant) == 1:
-        builder.Connect(to_plant[0], plant.get_applied_spatial_force_input_port())
+    if not ports or not to_plant:
+        return wrench_sum, others, mux, tuple(ports)
+    if len(ports) == 1:
+        builder.Connect(ports[0], plant.get_applied_spatial_force_input_port())
     else:
         mux = builder.AddNamedSystem(
-            "force_multiplexer", ExternallyAppliedSpatialForceMultiplexer(len(to_plant)))
-        for i, port in enumerate(to_plant):
+            "force_multiplexer", ExternallyAppliedSpatialForceMultiplexer(len(ports)))
+        for i, port in enumerate(ports):
             builder.Connect(port, mux.get_input_port(i))
         builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
-    return wrench_sum, others, mux
+    return wrench_sum, others, mux, tuple(ports)
 
 
 def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
@@ -167,12 +178,13 @@ def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
         systems[extra.get_name()] = extra
     forces = [f for f in systems.values()
               if hasattr(f, "wrench_body_indices") or f.HasOutputPort("spatial_force")]
-    wrench_sum, others, mux = _connect_forces(builder, plant, forces)
+    # Outside `if forces`: a prescribed ship must be held on its path with every force off.
+    spec = AddedMass.from_scenario(s, model)
+    wrench_sum, others, mux, force_ports = _connect_forces(builder, plant, forces,
+                                                           to_plant=spec is None)
     for sys_ in (wrench_sum, mux):
         if sys_ is not None:
             systems[sys_.get_name()] = sys_
-    # Outside `if forces`: a prescribed ship must be held on its path with every force off.
-    spec = AddedMass.from_scenario(s, model)
     if spec is not None:
         systems[AddedMass.NAME] = AddedMass.AddToBuilder(
             builder, plant, spec, wrench_sum, others, systems.get("wetted_surface"),
@@ -181,4 +193,5 @@ def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
         systems[LaunchRecorder.NAME] = LaunchRecorder.AddToBuilder(builder, plant, systems)
     diagram = builder.Build()
     diagram.set_name("drake_launch")
-    return LaunchDiagram(model=model, diagram=diagram, systems=systems)
+    return LaunchDiagram(model=model, diagram=diagram, systems=systems,
+                         force_ports=force_ports)

@@ -27,8 +27,9 @@ Jacobians),
 
     (M + Σ_k J_kᵀ T_k A_k T_kᵀ J_k) v̇ = τ_g + τ_F − C v − Σ_k J_kᵀ T_k β_k
 
-is solved for v̇, and the generalized force τ = M v̇ − (τ_g + τ_F − C v) is applied, so
-that the rigid plant produces exactly that v̇. Here J_k is the spatial-velocity Jacobian
+is solved for v̇, and the generalized force τ = M v̇ − (τ_g − C v − D v) is applied to a
+plant that receives no other force (the force systems' wrenches reach it through τ alone,
+`diagram/launch_diagram.py`), so that the rigid plant produces exactly that v̇. Here J_k is the spatial-velocity Jacobian
 of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm, and β the
 velocity terms of the added mass, by `hydrodynamics.kirchhoff_munk`:
 
@@ -66,7 +67,7 @@ from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable, JointIndex
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.forces.kernels import cross, cross3
 from drake_launch.forces.records import Column, Record
@@ -114,14 +115,18 @@ def _shifted(A_C, r, scale):
 
 @njit(cache=True)
 def _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A_C, r_C, scale, kirchhoff):
-    """(M + M_a, rhs − β): the generalized inertia and right-hand side with added mass
-    (module docstring); A_C (nh, 6, 6) about the wetted part, r_C (nh, 3) = p_BcmC."""
+    """(M + M_a, rhs − β, diag A_k): the generalized inertia and right-hand side with added
+    mass (module docstring) and the diagonal of each hull's A_k (zero when dry); A_C
+    (nh, 6, 6) about the wetted part, r_C (nh, 3) = p_BcmC."""
     Ma = np.zeros_like(M)
     rhs = rhs.copy()
+    diag = np.zeros((A_C.shape[0], 6))
     for k in range(A_C.shape[0]):
         if scale[k] <= 0.0:
             continue
         Ak = _shifted(A_C[k], r_C[k], scale[k])
+        for j in range(6):
+            diag[k, j] = Ak[j, j]
         J = _shift_jacobian(J_Bo[k], R[k], p_BoBcm_B[k])
         T = np.zeros((6, 6))
         T[:3, :3] = R[k]
@@ -142,16 +147,19 @@ def _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A_C, r_C, scale,
             beta[:3] += cross3(w, np.ascontiguousarray(Ak[:3, :3]) @ w)
         Ma += JB.T @ Ak @ JB
         rhs -= JB.T @ beta
-    return M + Ma, rhs
+    return M + Ma, rhs, diag
 
 
 @njit(cache=True)
-def _solve_kernel(M, tau_rigid, v, J_all, W, w_slot, hull_slot, R, p_WBo, c_W, p_BoBcm_B,
-                  bias_acc, A_C, scale, kirchhoff, s0, vdot_s):
-    """Compiled core of `AddedMass.solve` (module docstring): (v̇, τ = M v̇ − τ_rigid).
+def _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, w_slot, hull_slot, R, p_WBo, c_W,
+                  p_BoBcm_B, bias_acc, A_C, scale, kirchhoff, s0, vdot_s):
+    """Compiled core of `AddedMass.solve` (module docstring): (v̇, τ = M v̇ − τ_plant,
+    diag A_k (nh, 6)).
 
-    τ_rigid (nv,): gravity − bias − joint damping, to which Σ_r J_rᵀ W_r of the net wrench
-    rows W (nw, 6) ([m_Bo; f], W) is added, J_r = J_all[w_slot[r]]. J_all (nb, 6, nv):
+    τ_rigid (nv,): gravity − bias − joint damping and any forces given as lists, to which
+    Σ_r J_rᵀ W_r of the net wrench rows W (nw, 6) ([m_Bo; f], W) is added,
+    J_r = J_all[w_slot[r]]; τ_plant (nv,): what the plant adds itself (gravity − bias −
+    joint damping). J_all (nb, 6, nv):
     the spatial-velocity Jacobians at the origins Bo of the bodies involved, in W. Hull k
     sits on body hull_slot[k] at pose (R[k], p_WBo[k]) with its wetted centroid c_W[k] (W),
     so r_C = R_WBᵀ (c − p_WBo) − p_BoBcm_B; bias_acc (nh, 6): J̇v at Bcm in W; A_C (nh, 6, 6):
@@ -174,8 +182,8 @@ def _solve_kernel(M, tau_rigid, v, J_all, W, w_slot, hull_slot, R, p_WBo, c_W, p
         if scale[k] > 0.0:
             J_h[k] = J_all[hull_slot[k]]
             r_C[k] = R[k].T @ (c_W[k] - p_WBo[k]) - p_BoBcm_B[k]
-    K, b = _added_mass_system(M, tau, v, J_h, R, p_BoBcm_B, bias_acc, A_C, r_C, scale,
-                              kirchhoff)
+    K, b, diag = _added_mass_system(M, tau, v, J_h, R, p_BoBcm_B, bias_acc, A_C, r_C, scale,
+                                    kirchhoff)
     if s0 < 0:
         vdot = np.linalg.solve(K, b)
     else:
@@ -187,7 +195,7 @@ def _solve_kernel(M, tau_rigid, v, J_all, W, w_slot, hull_slot, R, p_WBo, c_W, p
             Krr = np.ascontiguousarray(K[rest][:, rest])
             Krs = np.ascontiguousarray(K[rest][:, s0:s0 + 6])
             vdot[rest] = np.linalg.solve(Krr, b[rest] - Krs @ vdot_s)
-    return vdot, M @ vdot - tau
+    return vdot, M @ vdot - tau_plant, diag
 
 
 class AddedMass(LeafSystem):
@@ -208,7 +216,8 @@ class AddedMass(LeafSystem):
     system through one of those ports: τ_F of the module docstring is their sum.
 
     Output ports:
-        generalized_force: τ for the plant's `applied_generalized_force` input [nv].
+        generalized_force: τ for the plant's `applied_generalized_force` input [nv]: with
+            it, and no `applied_spatial_force`, the plant's v̇ is the solve's.
         added_mass: diag(A_k) of each hull in turn (6 per hull; [rot; trans], body axes).
 
     Records: the module's current added mass ``module_added_mass_x_M, _y_M, _z_M`` [kg]
@@ -252,12 +261,16 @@ class AddedMass(LeafSystem):
             "wave_field", AbstractValue.Make(WaveSnapshot.model()))
         inputs += [self._areas, self._centroids, self._waves]
         prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
+        # One solve feeds both outputs: the recorder's read of `added_mass` at a step end
+        # is the cached by-product of the solve the step evaluated there.
+        self._solution = self.DeclareCacheEntry(
+            "solution", ValueProducer(lambda: AbstractValue.Make(()), self._calc_solution),
+            prerequisites_of_calc=prereq)
+        ticket = {self._solution.ticket()}
         self.DeclareVectorOutputPort("generalized_force", BasicVector(nv),
-                                     self.CalcGeneralizedForce, prerequisites_of_calc=prereq)
-        self.DeclareVectorOutputPort(
-            "added_mass", BasicVector(6 * len(self.hulls)), self._calc_diag,
-            prerequisites_of_calc={self.input_port_ticket(p.get_index())
-                                   for p in (self._state, self._areas, self._centroids)})
+                                     self.CalcGeneralizedForce, prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("added_mass", BasicVector(6 * len(self.hulls)),
+                                     self._calc_diag, prerequisites_of_calc=ticket)
         self._world = plant.world_frame()
         self._frames = {}
         self._zero = np.zeros(3)
@@ -357,8 +370,10 @@ class AddedMass(LeafSystem):
         return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
 
     def solve(self, x, wrenches, areas, centroids, t=0.0, waves=None, forces=()):
-        """(v̇, τ): accelerations with added mass (and the prescribed motion, if any) and
-        the generalized force that yields them.
+        """(v̇, τ, diag A_k): accelerations with added mass (and the prescribed motion, if
+        any), the generalized force that yields them on a plant that applies gravity and
+        its joints' damping itself and no other force, and the diagonal of each hull's
+        A_k (nh, 6), about Bcm in body axes.
 
         ``wrenches``: (n, 6) net [m_Bo; f] in W on the bodies of ``wrench_bodies`` (or
         None); ``forces``: any other ExternallyAppliedSpatialForce list."""
@@ -366,8 +381,11 @@ class AddedMass(LeafSystem):
         plant.SetPositionsAndVelocities(ctx, x)
         v = np.asarray(x[plant.num_positions():], float)
         M = plant.CalcMassMatrix(ctx)
-        tau_rigid = (plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
+        # What the plant adds itself: gravity and joint damping (and the bias C v it
+        # accounts for); every other force reaches it through τ.
+        tau_plant = (plant.CalcGravityGeneralizedForces(ctx) - plant.CalcBiasTerm(ctx)
                      - self._damping * v)
+        tau_rigid = tau_plant
         kV = JacobianWrtVariable.kV
         for F in forces:
             # A user's own forces: any application point.
@@ -409,22 +427,23 @@ class AddedMass(LeafSystem):
         else:
             ps, vdot_s = self.prescribed_acceleration(t, ctx)
             s0 = ps.start
-        return _solve_kernel(M, tau_rigid, v, J_all, W, self._moving_slots, self._hull_slots,
+        return _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots, self._hull_slots,
                              R, p, c, self._p_cm, bias, self._A_C, scale, self.kirchhoff,
                              s0, np.asarray(vdot_s, float))
 
-    def CalcGeneralizedForce(self, context, output):
+    def _calc_solution(self, context, value):
         x = self._state.Eval(context)
         forces = self._forces.Eval(context) if self._forces is not None else ()
         W = self._wrenches.Eval(context).reshape(-1, 6) if self._wrenches is not None else None
-        _, tau = self.solve(x, W, self._areas.Eval(context), self._centroids.Eval(context),
-                            context.get_time(), self._waves.Eval(context), forces)
-        output.SetFromVector(tau)
+        value.set_value(self.solve(x, W, self._areas.Eval(context),
+                                   self._centroids.Eval(context), context.get_time(),
+                                   self._waves.Eval(context), forces))
+
+    def CalcGeneralizedForce(self, context, output):
+        output.SetFromVector(self._solution.Eval(context)[1])
 
     def _calc_diag(self, context, output):
-        A = self.current(self._state.Eval(context), self._areas.Eval(context),
-                         self._centroids.Eval(context))
-        output.SetFromVector(np.concatenate([np.diag(a) for a in A]) if A else np.zeros(0))
+        output.SetFromVector(self._solution.Eval(context)[2].ravel())
 
     @staticmethod
     def from_scenario(s, model) -> AddedMassSpec | None:

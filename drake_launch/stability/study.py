@@ -81,7 +81,7 @@ def hinge_moment(eq, theta: float) -> float:
         b = ld.bodies[n]
         p = plant.EvalBodyPoseInWorld(pc, b).multiply(b.default_com())
         m += np.cross(p - o, b.default_mass() * g) @ axis
-    forces = plant.get_applied_spatial_force_input_port().Eval(pc)
+    forces = ld.applied_spatial_forces(ctx)
     for F in forces:
         if int(F.body_index) not in idx:
             continue
