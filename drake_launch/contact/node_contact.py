@@ -162,6 +162,14 @@ class NodeContact(LeafSystem):
         self._w = np.zeros((nb, 3))
         self._v = np.zeros((nb, 3))
         self.records = (Record("contact_summary", CONTACT_COLUMNS, summary=contact_summary),)
+        # What `summary` adds up: the node masks of the pairs that involve the ramp (the
+        # ship).
+        slot = {b: k for k, b in enumerate(self.body_indices)}
+        self._module_slot = slot.get(self.module_index)
+        masks = [(self.model.node_pair == k, (p.nodes.body_index, p.patch.body_index))
+                 for k, p in enumerate(self.pairs)]
+        self._ramp_pairs = [m for m, bodies in masks if self.ramp_index in bodies]
+        self._ship_pairs = [m for m, bodies in masks if self.ship_index in bodies]
 
     def evaluate(self, poses, vels) -> ContactResult:
         """Kernel results (`ContactModel.evaluate`) for the plant's poses and velocities."""
@@ -174,18 +182,15 @@ class NodeContact(LeafSystem):
         active, pen, N, wrench = (results.active, results.penetration,
                                   results.normal_force, results.wrench)
         s = np.zeros(len(SUMMARY_FIELDS))
-        slot = {b: k for k, b in enumerate(self.body_indices)}
-        if self.module_index in slot:
-            s[0:3] = wrench[slot[self.module_index], 3:]
-        for k, pair in enumerate(self.pairs):
-            sel = self.model.node_pair == k
-            bodies = (pair.nodes.body_index, pair.patch.body_index)
-            if self.ramp_index in bodies:
-                s[3] += N[sel].sum()
-                s[5] += active[sel].sum()
-            if self.ship_index in bodies:
-                s[4] += N[sel].sum()
-                s[6] += active[sel].sum()
+        if self._module_slot is not None:
+            s[0:3] = wrench[self._module_slot, 3:]
+        # Per pair in turn, as a pair's sum (masks made once, `__init__`).
+        for sel in self._ramp_pairs:
+            s[3] += N[sel].sum()
+            s[5] += active[sel].sum()
+        for sel in self._ship_pairs:
+            s[4] += N[sel].sum()
+            s[6] += active[sel].sum()
         s[7] = N.max() if N.size else 0.0
         s[8] = pen.max() if pen.size else 0.0
         return s

@@ -440,40 +440,45 @@ def per_body_sum(values, body, nb):
     return out
 
 
+@njit(cache=True, inline="always")
+def _triangle_wetted_area(a, b, c, d0, d1, d2):
+    """Wetted area of the triangle (a, b, c) with depths (d0, d1, d2) at its corners, the
+    depth affine across it (the area of its `wet_panels` sub-triangles)."""
+    nwet = (d0 > 0.0) + (d1 > 0.0) + (d2 > 0.0)
+    if nwet == 0:
+        return 0.0
+    s = cross(sub(b, a), sub(c, a))
+    full = 0.5 * np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
+    if nwet == 3:
+        return full
+    # The cut is affine along each edge: the tip triangle at the odd corner has the area
+    # full · t1 · t2, t the edge fractions from that corner to the cut points.
+    if nwet == 1:
+        if d0 > 0.0:
+            e, ea, eb = d0, d1, d2
+        elif d1 > 0.0:
+            e, ea, eb = d1, d2, d0
+        else:
+            e, ea, eb = d2, d0, d1
+        return full * (e / (e - ea)) * (e / (e - eb))
+    if d0 <= 0.0:
+        e, ea, eb = d0, d1, d2
+    elif d1 <= 0.0:
+        e, ea, eb = d1, d2, d0
+    else:
+        e, ea, eb = d2, d0, d1
+    return full * (1.0 - (e / (e - ea)) * (e / (e - eb)))
+
+
 @njit(cache=True)
 def face_wetted_areas(p_WV, depth_v, faces):
     """(nf,) wetted area of each face: the area of `wet_panels`, without building the
-    sub-triangles (the slamming system needs only the areas, at perturbed poses)."""
+    sub-triangles."""
     out = np.zeros(faces.shape[0])
     for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-        d0, d1, d2 = depth_v[i0], depth_v[i1], depth_v[i2]
-        nwet = (d0 > 0.0) + (d1 > 0.0) + (d2 > 0.0)
-        if nwet == 0:
-            continue
-        s = cross(sub(p_WV[i1], p_WV[i0]), sub(p_WV[i2], p_WV[i0]))
-        full = 0.5 * np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
-        if nwet == 3:
-            out[f] = full
-            continue
-        # The cut is affine along each edge: the tip triangle at the odd corner has the
-        # area full · t1 · t2, t the edge fractions from that corner to the cut points.
-        if nwet == 1:
-            if d0 > 0.0:
-                e, ea, eb = d0, d1, d2
-            elif d1 > 0.0:
-                e, ea, eb = d1, d2, d0
-            else:
-                e, ea, eb = d2, d0, d1
-            out[f] = full * (e / (e - ea)) * (e / (e - eb))
-        else:
-            if d0 <= 0.0:
-                e, ea, eb = d0, d1, d2
-            elif d1 <= 0.0:
-                e, ea, eb = d1, d2, d0
-            else:
-                e, ea, eb = d2, d0, d1
-            out[f] = full * (1.0 - (e / (e - ea)) * (e / (e - eb)))
+        out[f] = _triangle_wetted_area(vec(p_WV, i0), vec(p_WV, i1), vec(p_WV, i2),
+                                       depth_v[i0], depth_v[i1], depth_v[i2])
     return out
 
 
@@ -523,27 +528,46 @@ class AreaRates(NamedTuple):
     growth_point: np.ndarray
 
 
+@njit(cache=True, inline="always")
+def _moved(p, vel, i, sh):
+    """p_i + sh v_i as a 3-tuple."""
+    return (p[i, 0] + sh * vel[i, 0], p[i, 1] + sh * vel[i, 1], p[i, 2] + sh * vel[i, 2])
+
+
 @njit(cache=True)
 def face_area_rates(p_WV, vertex_body, faces, p_WBo, w_WB, v_WBo, depth, zt, zx, zy, h):
     """(nf,) dS_f/dt of each face: the central difference of its wetted area with every
     vertex moved by ±h along its rigid-body velocity v_i = v_Bo + ω_B × (p_WV_i − p_WBo) and
     its depth changed by ±h ḋ_i, ḋ_i = ∂ζ/∂t + (∂ζ/∂x) v_ix + (∂ζ/∂y) v_iy − v_iz (zeros for
-    ζ's rates in still water)."""
+    ζ's rates in still water).
+
+    A face dry at both ends of the difference has none; one wholly wet at both has the
+    rate of a rigidly moved triangle's area, exactly zero (the area of (I ± h[ω]×) e1 ×
+    (I ± h[ω]×) e2 is even in h), and is not evaluated either: only faces the surface
+    crosses cost two areas."""
     nv = p_WV.shape[0]
     out = np.zeros(faces.shape[0])
-    p_WVh = np.empty((nv, 3))
-    dh = np.empty(nv)
-    for sign in (1.0, -1.0):
-        sh = sign * h
-        for i in range(nv):
-            b = vertex_body[i]
-            vx, vy, vz = point_velocity(v_WBo[b], w_WB[b], sub(p_WV[i], p_WBo[b]))
-            p_WVh[i, 0] = p_WV[i, 0] + sh * vx
-            p_WVh[i, 1] = p_WV[i, 1] + sh * vy
-            p_WVh[i, 2] = p_WV[i, 2] + sh * vz
-            dh[i] = depth[i] + sh * (zt[i] + zx[i] * vx + zy[i] * vy - vz)
-        out += sign * face_wetted_areas(p_WVh, dh, faces)
-    return out / (2.0 * h)
+    vel = np.empty((nv, 3))
+    ddot = np.empty(nv)
+    for i in range(nv):
+        b = vertex_body[i]
+        vx, vy, vz = point_velocity(v_WBo[b], w_WB[b], sub(p_WV[i], p_WBo[b]))
+        vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz
+        ddot[i] = zt[i] + zx[i] * vx + zy[i] * vy - vz
+    for f in range(faces.shape[0]):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        p0, p1, p2 = depth[i0] + h * ddot[i0], depth[i1] + h * ddot[i1], depth[i2] + h * ddot[i2]
+        m0, m1, m2 = depth[i0] - h * ddot[i0], depth[i1] - h * ddot[i1], depth[i2] - h * ddot[i2]
+        wet_p = (p0 > 0.0) + (p1 > 0.0) + (p2 > 0.0)
+        wet_m = (m0 > 0.0) + (m1 > 0.0) + (m2 > 0.0)
+        if wet_p == wet_m and (wet_p == 0 or wet_p == 3):
+            continue
+        a_p = _triangle_wetted_area(_moved(p_WV, vel, i0, h), _moved(p_WV, vel, i1, h),
+                                    _moved(p_WV, vel, i2, h), p0, p1, p2)
+        a_m = _triangle_wetted_area(_moved(p_WV, vel, i0, -h), _moved(p_WV, vel, i1, -h),
+                                    _moved(p_WV, vel, i2, -h), m0, m1, m2)
+        out[f] = (a_p - a_m) / (2.0 * h)
+    return out
 
 
 @njit(cache=True)
