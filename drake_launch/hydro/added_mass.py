@@ -29,8 +29,10 @@ Jacobians),
 
 is solved for v̇, and the generalized force τ = M v̇ − (τ_g − C v − D v) is applied to a
 plant that receives no other force (the force systems' wrenches reach it through τ alone,
-`diagram/launch_diagram.py`), so that the rigid plant produces exactly that v̇. Here J_k is the spatial-velocity Jacobian
-of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm, and β the
+`diagram/launch_diagram.py`), so that the rigid plant produces exactly that v̇. (The
+plant's `reaction_forces` output then leaves those loads out: joint loads are to be
+computed from `LaunchDiagram.applied_spatial_forces`.) Here J_k is the spatial-velocity
+Jacobian of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm, and β the
 velocity terms of the added mass, by `hydrodynamics.kirchhoff_munk`:
 
 - false (default, the paper's eqs. 11 and 13): the added mass acts on the absolute
@@ -54,8 +56,8 @@ same solve with the ship's six accelerations known. They are the prescription's
 acceleration plus a critically damped correction towards its pose and velocity
 (ω_n = `ship.tracking_frequency`), so that integration error cannot make the ship drift
 off its path; the remaining accelerations solve (M + M_a)_rr v̇_r = rhs_r − (M + M_a)_rs
-v̇_s, and τ = M v̇ − τ_rigid then holds the ship on its path whatever the ramp and the
-module do to it.
+v̇_s, and τ = M v̇ − (τ_g − C v − D v) then holds the ship on its path whatever the ramp
+and the module do to it.
 """
 
 from __future__ import annotations
@@ -212,8 +214,10 @@ class AddedMass(LeafSystem):
             `WettedSurface`).
         wave_field: ``WaveSnapshot`` from `Waves` (the water's acceleration).
 
-    Every force the plant receives besides gravity and joint damping must reach this
-    system through one of those ports: τ_F of the module docstring is their sum.
+    Every force on the bodies besides gravity and joint damping must reach this system
+    through one of those ports (τ_F of the module docstring is their sum): the plant
+    receives τ alone, so a force not wired here does not act. `make_launch_diagram` wires
+    every force system and every ``extra_forces`` system here.
 
     Output ports:
         generalized_force: τ for the plant's `applied_generalized_force` input [nv]: with
@@ -261,6 +265,8 @@ class AddedMass(LeafSystem):
             "wave_field", AbstractValue.Make(WaveSnapshot.model()))
         inputs += [self._areas, self._centroids, self._waves]
         prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
+        if prescribed is not None:  # its acceleration is a function of time (still water
+            prereq.add(self.time_ticket())  # leaves no input that depends on time)
         # One solve feeds both outputs: the recorder's read of `added_mass` at a step end
         # is the cached by-product of the solve the step evaluated there.
         self._solution = self.DeclareCacheEntry(
@@ -427,9 +433,9 @@ class AddedMass(LeafSystem):
         else:
             ps, vdot_s = self.prescribed_acceleration(t, ctx)
             s0 = ps.start
-        return _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots, self._hull_slots,
-                             R, p, c, self._p_cm, bias, self._A_C, scale, self.kirchhoff,
-                             s0, np.asarray(vdot_s, float))
+        return _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots,
+                             self._hull_slots, R, p, c, self._p_cm, bias, self._A_C, scale,
+                             self.kirchhoff, s0, np.asarray(vdot_s, float))
 
     def _calc_solution(self, context, value):
         x = self._state.Eval(context)

@@ -1,6 +1,8 @@
-"""The plant receives, on every body, the sum of what the force systems' `spatial_force`
-lists say: `wrench_sum` (which adds their `wrenches` vectors) against the lists added up
-here the way the plant adds a list (each force shifted from its point Bq to Bo)."""
+"""The net force on every body (which the added-mass solve hands the plant through its τ,
+or the plant receives as a list when there is no added mass) is the sum of what the force
+systems' `spatial_force` lists say: `wrench_sum` (which adds their `wrenches` vectors)
+against the lists added up here the way the plant adds a list (each force shifted from
+its point Bq to Bo)."""
 
 from __future__ import annotations
 
