@@ -108,3 +108,22 @@ def test_every_force_acts_once(overrides):
     scale = np.abs(r[keep]).max()
     np.testing.assert_allclose(r[keep], expected[keep], rtol=0, atol=1e-9 * scale)
     assert np.abs(expected[keep]).max() > 1e3  # the module's added mass is acting
+
+
+def test_a_prescribed_ship_follows_the_time_alone():
+    # Still water: no input of the solve depends on time, but a sailing ship's prescribed
+    # acceleration does. Changing only the time must give what a fresh context at that
+    # time gives (a stale cache gave the t = 0 acceleration).
+    ld = make_launch_diagram(make_scenario("ship.forward_speed=2.0"))
+    ctx = ld.create_context()
+    x = ctx.get_continuous_state_vector().CopyToVector()
+    ld.diagram.EvalTimeDerivatives(ctx)
+    ctx.SetTime(1.0)
+    got = ld.diagram.EvalTimeDerivatives(ctx).CopyToVector()
+    fresh = ld.diagram.CreateDefaultContext()
+    fresh.SetTime(1.0)
+    fresh.SetContinuousState(x)
+    want = ld.diagram.EvalTimeDerivatives(fresh).CopyToVector()
+    np.testing.assert_array_equal(got, want)
+    assert np.abs(got - ld.diagram.EvalTimeDerivatives(ld.create_context()).CopyToVector()
+                  ).max() > 1.0  # the time matters here
