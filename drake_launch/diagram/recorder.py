@@ -26,10 +26,22 @@ sequence and adds evaluations).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialAcceleration
 from pydrake.systems.framework import BasicVector, LeafSystem
+
+
+class _StepEnd(NamedTuple):
+    """A step end waiting to be recorded: its time, the plant's [q; v] (what the next
+    evaluation is matched by) and the Diagram's whole continuous state (to evaluate it
+    afresh if no evaluation comes)."""
+
+    t: float
+    x_plant: np.ndarray
+    x_continuous: np.ndarray
 
 
 class LaunchRecorder(LeafSystem):
@@ -71,17 +83,17 @@ class LaunchRecorder(LeafSystem):
     def clear(self):
         self.t, self.x, self.xdot, self.acc = [], [], [], []
         self.diag = {n: [] for n in self._diag}
-        # (t, plant state, Diagram continuous state) of the step end to record at its
-        # next evaluation; a scratch Diagram context for a step end never evaluated.
+        # The step end to record at its next evaluation (a `_StepEnd`); a scratch Diagram
+        # context for a step end never evaluated.
         self._expected = None
         self._scratch = None
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         derivatives.get_mutable_vector().SetAtIndex(0, 0.0)
         expected = self._expected
-        if expected is not None and context.get_time() == expected[0]:
+        if expected is not None and context.get_time() == expected.t:
             x = self._state.Eval(context)
-            if np.array_equal(x, expected[1]):
+            if np.array_equal(x, expected.x_plant):
                 self._expected = None
                 self._append(context, x)
 
@@ -94,21 +106,20 @@ class LaunchRecorder(LeafSystem):
         if self._expected is not None:
             self._record_pending(root_context)
         context = self.GetMyContextFromRoot(root_context)
-        self._expected = (context.get_time(), np.array(self._state.Eval(context)),
-                          root_context.get_continuous_state_vector().CopyToVector())
+        self._expected = _StepEnd(context.get_time(), np.array(self._state.Eval(context)),
+                                  root_context.get_continuous_state_vector().CopyToVector())
 
     def _record_pending(self, root_context):
         """Record the waiting step end by a full evaluation of a scratch copy of the
         Diagram's context set to the step end's time and continuous state (the discrete
         and abstract states, unchanged within a step, are taken from ``root_context``)."""
-        t, _, xc = self._expected
-        self._expected = None
+        pending, self._expected = self._expected, None
         if self._scratch is None:
             self._scratch = root_context.Clone()
         scratch = self._scratch
         scratch.SetTimeStateAndParametersFrom(root_context)
-        scratch.SetTime(t)
-        scratch.SetContinuousState(xc)
+        scratch.SetTime(pending.t)
+        scratch.SetContinuousState(pending.x_continuous)
         self.record(scratch)
 
     def finish(self, root_context):

@@ -529,9 +529,9 @@ class AreaRates(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def _moved(p, vel, i, sh):
+def _moved(p, v_WV, i, sh):
     """p_i + sh v_i as a 3-tuple."""
-    return (p[i, 0] + sh * vel[i, 0], p[i, 1] + sh * vel[i, 1], p[i, 2] + sh * vel[i, 2])
+    return (p[i, 0] + sh * v_WV[i, 0], p[i, 1] + sh * v_WV[i, 1], p[i, 2] + sh * v_WV[i, 2])
 
 
 @njit(cache=True)
@@ -547,25 +547,28 @@ def face_area_rates(p_WV, vertex_body, faces, p_WBo, w_WB, v_WBo, depth, zt, zx,
     crosses cost two areas."""
     nv = p_WV.shape[0]
     out = np.zeros(faces.shape[0])
-    vel = np.empty((nv, 3))
+    v_WV = np.empty((nv, 3))
     ddot = np.empty(nv)
     for i in range(nv):
         b = vertex_body[i]
         vx, vy, vz = point_velocity(v_WBo[b], w_WB[b], sub(p_WV[i], p_WBo[b]))
-        vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz
+        v_WV[i, 0], v_WV[i, 1], v_WV[i, 2] = vx, vy, vz
         ddot[i] = zt[i] + zx[i] * vx + zy[i] * vy - vz
     for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-        p0, p1, p2 = depth[i0] + h * ddot[i0], depth[i1] + h * ddot[i1], depth[i2] + h * ddot[i2]
-        m0, m1, m2 = depth[i0] - h * ddot[i0], depth[i1] - h * ddot[i1], depth[i2] - h * ddot[i2]
-        wet_p = (p0 > 0.0) + (p1 > 0.0) + (p2 > 0.0)
-        wet_m = (m0 > 0.0) + (m1 > 0.0) + (m2 > 0.0)
+        # The corners' depths at +h and at −h.
+        dp0, dp1, dp2 = (depth[i0] + h * ddot[i0], depth[i1] + h * ddot[i1],
+                         depth[i2] + h * ddot[i2])
+        dm0, dm1, dm2 = (depth[i0] - h * ddot[i0], depth[i1] - h * ddot[i1],
+                         depth[i2] - h * ddot[i2])
+        wet_p = (dp0 > 0.0) + (dp1 > 0.0) + (dp2 > 0.0)
+        wet_m = (dm0 > 0.0) + (dm1 > 0.0) + (dm2 > 0.0)
         if wet_p == wet_m and (wet_p == 0 or wet_p == 3):
             continue
-        a_p = _triangle_wetted_area(_moved(p_WV, vel, i0, h), _moved(p_WV, vel, i1, h),
-                                    _moved(p_WV, vel, i2, h), p0, p1, p2)
-        a_m = _triangle_wetted_area(_moved(p_WV, vel, i0, -h), _moved(p_WV, vel, i1, -h),
-                                    _moved(p_WV, vel, i2, -h), m0, m1, m2)
+        a_p = _triangle_wetted_area(_moved(p_WV, v_WV, i0, h), _moved(p_WV, v_WV, i1, h),
+                                    _moved(p_WV, v_WV, i2, h), dp0, dp1, dp2)
+        a_m = _triangle_wetted_area(_moved(p_WV, v_WV, i0, -h), _moved(p_WV, v_WV, i1, -h),
+                                    _moved(p_WV, v_WV, i2, -h), dm0, dm1, dm2)
         out[f] = (a_p - a_m) / (2.0 * h)
     return out
 

@@ -63,6 +63,7 @@ and the module do to it.
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -90,6 +91,22 @@ class AddedMassSpec:
     hulls: tuple
     prescribed: tuple | None = None
     kirchhoff: bool = False
+
+
+class AddedMassSolution(NamedTuple):
+    """What one added-mass solve gives (`AddedMass.solve`).
+
+    Attributes:
+        vdot: (nv,) the plant's generalized accelerations.
+        tau: (nv,) the generalized force that yields them on a plant applying gravity and
+            its joints' damping itself and no other force.
+        diag: (nh, 6) the diagonal of each hull's current A_k, about Bcm in body axes
+            ([rot; trans]; zero when dry).
+    """
+
+    vdot: np.ndarray
+    tau: np.ndarray
+    diag: np.ndarray
 
 
 @njit(cache=True)
@@ -375,11 +392,11 @@ class AddedMass(LeafSystem):
         start = body.floating_velocities_start_in_v()
         return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
 
-    def solve(self, x, wrenches, areas, centroids, t=0.0, waves=None, forces=()):
-        """(v̇, τ, diag A_k): accelerations with added mass (and the prescribed motion, if
-        any), the generalized force that yields them on a plant that applies gravity and
-        its joints' damping itself and no other force, and the diagonal of each hull's
-        A_k (nh, 6), about Bcm in body axes.
+    def solve(self, x, wrenches, areas, centroids, t=0.0, waves=None,
+              forces=()) -> AddedMassSolution:
+        """The accelerations with added mass (and the prescribed motion, if any), the
+        generalized force that yields them and the hulls' current added mass
+        (`AddedMassSolution`).
 
         ``wrenches``: (n, 6) net [m_Bo; f] in W on the bodies of ``wrench_bodies`` (or
         None); ``forces``: any other ExternallyAppliedSpatialForce list."""
@@ -433,9 +450,10 @@ class AddedMass(LeafSystem):
         else:
             ps, vdot_s = self.prescribed_acceleration(t, ctx)
             s0 = ps.start
-        return _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots,
-                             self._hull_slots, R, p, c, self._p_cm, bias, self._A_C, scale,
-                             self.kirchhoff, s0, np.asarray(vdot_s, float))
+        return AddedMassSolution(*_solve_kernel(
+            M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots, self._hull_slots, R, p,
+            c, self._p_cm, bias, self._A_C, scale, self.kirchhoff, s0,
+            np.asarray(vdot_s, float)))
 
     def _calc_solution(self, context, value):
         x = self._state.Eval(context)
@@ -446,10 +464,10 @@ class AddedMass(LeafSystem):
                                    self._waves.Eval(context), forces))
 
     def CalcGeneralizedForce(self, context, output):
-        output.SetFromVector(self._solution.Eval(context)[1])
+        output.SetFromVector(self._solution.Eval(context).tau)
 
     def _calc_diag(self, context, output):
-        output.SetFromVector(self._solution.Eval(context)[2].ravel())
+        output.SetFromVector(self._solution.Eval(context).diag.ravel())
 
     @staticmethod
     def from_scenario(s, model) -> AddedMassSpec | None:
