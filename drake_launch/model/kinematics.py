@@ -54,32 +54,38 @@ def kinematic_columns(model, wave_field, t, X, A):
     com_M = np.asarray(s.module.center_of_mass, float)
     p_com, v_com, w, rpy, a_com, spec_M = (np.zeros((n, 3)) for _ in range(6))
     alpha = A[:, mi, :3] if module is not None else np.zeros((n, 3))
-    theta = np.zeros(n)
-    theta_dot = np.zeros(n)
-    v_ramp = np.zeros((n, 3))  # velocity of the ramp's material point at the c.o.m.
+    # The hinge's angle and rate are its q and v (`ramp_angle` without a hinge).
+    if model.hinge is not None:
+        theta = np.array(X[:, model.hinge.position_start()], float)
+        theta_dot = np.array(X[:, plant.num_positions() + model.hinge.velocity_start()], float)
+    else:
+        theta = np.full(n, ramp_angle(model, ctx))
+        theta_dot = np.zeros(n)
     ramp = model.bodies["ramp"]
+    V_WM = np.zeros((n, 6))  # the module's and the ramp's [ω; v_Bo], W
+    V_WR = np.zeros((n, 6))
+    bodies = [(poses[k], model.bodies[k]) for k in names]
+    # One plant evaluation per sample (Drake's kinematics); the arithmetic on the results
+    # is vectorised below.
     for i in range(n):
         plant.SetPositionsAndVelocities(ctx, X[i])
-        for k in names:
-            poses[k][i] = plant.EvalBodyPoseInWorld(ctx, model.bodies[k]).GetAsMatrix4()
-        theta[i] = ramp_angle(model, ctx)
-        if model.hinge is not None:
-            theta_dot[i] = model.hinge.get_angular_rate(ctx)
+        for out, body in bodies:
+            out[i] = plant.EvalBodyPoseInWorld(ctx, body).GetAsMatrix4()
         if module is None:
             continue
-        V = plant.EvalBodySpatialVelocityInWorld(ctx, module)
-        w[i] = V.rotational()
-        v_com[i] = V.translational()
+        V_WM[i] = plant.EvalBodySpatialVelocityInWorld(ctx, module).get_coeffs()
+        V_WR[i] = plant.EvalBodySpatialVelocityInWorld(ctx, ramp).get_coeffs()
         rpy[i] = RollPitchYaw(poses["module"][i][:3, :3]).vector()
-        X_WM = poses["module"][i]
-        V_R = plant.EvalBodySpatialVelocityInWorld(ctx, ramp)
-        r_R = X_WM[:3, :3] @ com_M + X_WM[:3, 3] - poses["ramp"][i][:3, 3]
-        v_ramp[i] = V_R.translational() + np.cross(V_R.rotational(), r_R)
+    w = V_WM[:, :3]
+    v_com = V_WM[:, 3:]
+    v_ramp = np.zeros((n, 3))  # velocity of the ramp's material point at the c.o.m.
     if module is not None:
         R = poses["module"][:, :3, :3]
         r = R @ com_M
         p_com = poses["module"][:, :3, 3] + r
         v_com = v_com + np.cross(w, r)
+        r_R = p_com - poses["ramp"][:, :3, 3]
+        v_ramp = V_WR[:, 3:] + np.cross(V_WR[:, :3], r_R)
         a_com = A[:, mi, 3:] + np.cross(alpha, r) + np.cross(w, np.cross(w, r))
         spec_M = np.einsum("nji,nj->ni", R, a_com + np.array([0.0, 0.0, g])) / g
 
