@@ -11,7 +11,10 @@ Rows (measured on this machine, in this run; nothing is read from earlier runs):
   excluded and shown apart), integrator steps, derivative evaluations (the recorder reads
   each step end from the next step's first stage: +1 for the last), wall time per
   evaluation, and the cost of one calculation of each system
-  with its inputs fixed (`bench_scenario1.per_system_cost`).
+  with its inputs fixed (`bench_scenario1.per_system_cost`). Beside them, the floor of the
+  Diagram's wiring (`floor.py`: the same Diagram with every Python system reduced to
+  reading its inputs and writing stored outputs) and the highest ratio it allows at the
+  run's evaluation count, whatever the physics costs.
 - **Accuracy** (skipped with --quick): each launch at its default settings against a
   tight-tolerance reference (runge_kutta5, accuracy 1e-7, max step 0.01 s): the
   water-entry time, the exit velocity (at the end of the last ramp contact), the peak
@@ -44,6 +47,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from bench_scenario1 import per_system_cost  # noqa: E402
+from floor import topology_floor  # noqa: E402
 
 SCENARIOS = HERE.parent / "scenarios"
 LAUNCHES = (
@@ -75,7 +79,13 @@ def launch_figures(path: Path, repeat: int) -> dict:
     st = best.stats
     rec = ld.systems["recorder"]
     states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 20).astype(int)]
+    floor = topology_floor(ld, states)
     return dict(result=best, ratio=st["simulated_time"] / st["wall_time"],
+                eval_us=floor["real_us"], floor_us=floor["floor_us"],
+                # the floor's time for this run's evaluations: the highest ratio the
+                # wiring allows at this evaluation count, with the physics free
+                floor_ratio=st["simulated_time"] / (floor["floor_us"] * 1e-6
+                                                    * st["num_derivative_evaluations"]),
                 wall=st["wall_time"], steps=st["num_steps"],
                 evals=st["num_derivative_evaluations"],
                 # the step ends are recorded from the next step's first stage
@@ -174,6 +184,11 @@ def main(argv=None) -> int:
               f"{f['us_per_eval']:.0f} µs per evaluation, start-up {f['startup']:.1f} s")
         print("  µs per calculation: " + ", ".join(
             f"{k} {v:.0f}" for k, v in sorted(f["systems"].items(), key=lambda kv: -kv[1])))
+        print(f"  one evaluation outside the Simulator {f['eval_us']:.0f} µs; the Diagram's "
+              f"wiring with no work in its systems (benchmarks/floor.py) {f['floor_us']:.0f} "
+              f"µs, which at {f['evals']} evaluations allows at most x{f['floor_ratio']:.0f}")
+        rows.append((f"{label}: ratio the wiring alone allows", f"{f['floor_ratio']:.0f}",
+                     "—", None))
         if not args.quick:
             acc = accuracy(SCENARIOS / name, f["result"])
             worst = max(acc, key=lambda k: abs(acc[k]))

@@ -1,0 +1,170 @@
+"""The per-evaluation floor of a launch Diagram's wiring: what one evaluation would cost if
+every Python system of the package did no work at all.
+
+    python benchmarks/floor.py [SCENARIO] [--set key=value ...]
+
+The floor Diagram has the real plant and SceneGraph (built by the same `build_plant`) and
+the same connections; each of the package's systems is replaced by a stand-in with the
+same ports and continuous-state size that reads each connected input once per evaluation
+(one cache entry, as a real system reads them) and writes, to every output, the value the
+real system gave at one recorded state. A stand-in with continuous states gives zero
+derivatives. The recorder's stand-in reads nothing (the real one reads at step ends only).
+What such a Diagram costs per `EvalTimeDerivatives` is Drake's Diagram, plant, cache and
+pybind port machinery for this wiring: no speed-up inside the systems goes below it.
+
+Both Diagrams are evaluated at the same recorded states, in alternating blocks (the
+machine's speed drifts), and the best block of each counts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import (
+    BasicVector,
+    DiagramBuilder,
+    LeafSystem,
+    PortDataType,
+    ValueProducer,
+)
+
+HERE = Path(__file__).resolve().parent
+DEFAULT = HERE.parent / "scenarios" / "scenario1_still_water.yaml"
+
+
+class StandIn(LeafSystem):
+    """A system's ports with none of its work: every output is the value ``real`` gave in
+    ``real_context``, after the connected inputs are read once (module docstring)."""
+
+    def __init__(self, real, real_context, reads_inputs: bool = True):
+        super().__init__()
+        self.set_name(real.get_name())
+        self.connected = []  # filled as the floor Diagram is wired
+        self.reads_inputs = reads_inputs
+        inputs = []
+        for i in range(real.num_input_ports()):
+            p = real.get_input_port(i)
+            if p.get_data_type() == PortDataType.kVectorValued:
+                inputs.append(self.DeclareVectorInputPort(p.get_name(), BasicVector(p.size())))
+            else:
+                inputs.append(self.DeclareAbstractInputPort(p.get_name(), p.Allocate()))
+        prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
+        self._read = self.DeclareCacheEntry(
+            "read", ValueProducer(lambda: AbstractValue.Make(0), self._read_inputs),
+            prerequisites_of_calc=prereq or {self.nothing_ticket()})
+        ticket = {self._read.ticket()}
+        for i in range(real.num_output_ports()):
+            p = real.get_output_port(i)
+            value = p.Eval(real_context)
+            if p.get_data_type() == PortDataType.kVectorValued:
+                v = np.array(value, float)
+                self.DeclareVectorOutputPort(
+                    p.get_name(), BasicVector(p.size()),
+                    lambda c, o, v=v: (self._read.Eval(c), o.SetFromVector(v)),
+                    prerequisites_of_calc=ticket)
+            else:
+                model = p.Allocate()
+                self.DeclareAbstractOutputPort(
+                    p.get_name(), lambda model=model: model.Clone(),
+                    # set_value, as the real systems do (SetFrom would deep-copy)
+                    lambda c, o, value=value: (self._read.Eval(c), o.set_value(value)),
+                    prerequisites_of_calc=ticket)
+        if real.num_continuous_states():
+            self.DeclareContinuousState(real.num_continuous_states())
+
+    def _read_inputs(self, context, value):
+        if self.reads_inputs:
+            for port in self.connected:
+                port.Eval(context)
+
+
+class StateStandIn(StandIn):
+    """A stand-in with continuous states: zero derivatives, after reading its inputs.
+    (Only a class that overrides the derivative is called for it, as with the real
+    systems, hence the subclass.)"""
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        self._read.Eval(context)
+        derivatives.get_mutable_vector().SetZero()
+
+
+def floor_diagram(ld, state):
+    """(floor Diagram, its plant) for launch Diagram ``ld``, the stand-ins' outputs taken
+    at plant state ``state``."""
+    from drake_launch.model.plant import build_plant
+
+    real_ctx = ld.create_context()
+    ld.plant.SetPositionsAndVelocities(ld.plant_context(real_ctx), state)
+    ld.diagram.EvalTimeDerivatives(real_ctx)
+    b = DiagramBuilder()
+    plant = build_plant(b, ld.scenario).plant
+    drake_own = {sys_.get_name() for sys_ in b.GetMutableSystems()}
+    new = {sys_.get_name(): sys_ for sys_ in b.GetMutableSystems()}
+    for sys_ in ld.diagram.GetSystems():
+        name = sys_.get_name()
+        if name in new:
+            continue
+        if type(sys_).__module__.startswith("pydrake"):
+            raise RuntimeError(f"no stand-in for Drake's own system {name!r}")
+        cls = StateStandIn if sys_.num_continuous_states() else StandIn
+        new[name] = b.AddSystem(cls(sys_, sys_.GetMyContextFromRoot(real_ctx),
+                                    reads_inputs=name != "recorder"))
+    for (dst, i), (src, o) in ld.diagram.connection_map().items():
+        if dst.get_name() in drake_own and src.get_name() in drake_own:
+            continue  # build_plant wired them
+        d, s = new[dst.get_name()], new[src.get_name()]
+        b.Connect(s.get_output_port(o), d.get_input_port(i))
+        if isinstance(d, StandIn):
+            d.connected.append(d.get_input_port(i))
+    return b.Build(), plant
+
+
+def topology_floor(ld, states, blocks: int = 5, repeat: int = 10) -> dict:
+    """µs per `EvalTimeDerivatives` of the launch Diagram ``ld`` (``real_us``) and of its
+    floor Diagram (``floor_us``) at plant states ``states`` (module docstring)."""
+    floor, floor_plant = floor_diagram(ld, states[len(states) // 2])
+    cases = [(ld.diagram, ld.plant, ld.create_context()),
+             (floor, floor_plant, floor.CreateDefaultContext())]
+    best = [np.inf, np.inf]
+    for _ in range(blocks):
+        for k, (diagram, plant, ctx) in enumerate(cases):
+            pc = plant.GetMyMutableContextFromRoot(ctx)
+            t0 = time.perf_counter()
+            for _ in range(repeat):
+                for x in states:
+                    plant.SetPositionsAndVelocities(pc, x)
+                    diagram.EvalTimeDerivatives(ctx)
+            best[k] = min(best[k], (time.perf_counter() - t0) / (repeat * len(states)))
+    return dict(real_us=best[0] * 1e6, floor_us=best[1] * 1e6)
+
+
+def main(argv=None) -> int:
+    from drake_launch.diagram.launch_diagram import make_launch_diagram
+    from drake_launch.scenario.load import load_scenario
+    from drake_launch.sim.run import run_launch
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenario", nargs="?", default=str(DEFAULT))
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    args = ap.parse_args(argv)
+    ld = make_launch_diagram(load_scenario(args.scenario, args.set))
+    r = run_launch(launch=ld)
+    rec = ld.systems["recorder"]
+    states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 20).astype(int)]
+    f = topology_floor(ld, states)
+    st = r.stats
+    n = st["num_derivative_evaluations"]
+    print(f"{Path(args.scenario).name}: {n} evaluations, "
+          f"x{st['simulated_time'] / st['wall_time']:.1f} in the run; one evaluation "
+          f"{f['real_us']:.0f} µs, its Diagram's floor {f['floor_us']:.0f} µs; at this "
+          f"evaluation count the floor alone allows at most "
+          f"x{st['simulated_time'] / (f['floor_us'] * 1e-6 * n):.0f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
