@@ -29,6 +29,7 @@ moment on a partly wetted or coarse panel.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -64,6 +65,11 @@ class PanelSet:
     def num_hulls(self) -> int:
         return int(self.vertex_body.max()) + 1 if self.vertex_body.size else 0
 
+    @functools.cached_property
+    def grid(self) -> VertexGrid:
+        """The distinct body-frame coordinates of the vertices (`VertexGrid`), built once."""
+        return vertex_grid(self)
+
     @staticmethod
     def from_hulls(hulls: list[HullMesh]) -> PanelSet:
         V, vb, F, fb = [], [], [], []
@@ -81,6 +87,50 @@ class PanelSet:
         A = np.sqrt((S * S).sum(axis=1))
         return PanelSet(V, np.concatenate(vb), F, np.concatenate(fb), S,
                         np.ascontiguousarray(S / A[:, None]), A)
+
+
+class VertexGrid(NamedTuple):
+    """The distinct body-frame coordinates of each hull's vertices, axis by axis: a box or
+    a lofted hull has a few stations, waterlines and buttocks, so its few hundred vertices
+    take a few dozen values per axis. A quantity that factorises over the axes (the wave
+    phase factor e^{ik·p}, `waves.kernels.phase_tables`) is then computed once per value
+    and combined per vertex.
+
+    Attributes:
+        values: (n_rows,) the distinct coordinates [m], hull by hull, axis by axis.
+        row_body: (n_rows,) hull of each value; row_axis: (n_rows,) its axis (0, 1, 2 of B).
+        rows: (nv, 3) each vertex's rows (its x, y, z value); −1 for the vertices of a hull
+            with no fewer distinct values than vertices (no saving: computed directly).
+    """
+
+    values: np.ndarray
+    row_body: np.ndarray
+    row_axis: np.ndarray
+    rows: np.ndarray
+
+
+def vertex_grid(panel_set: PanelSet) -> VertexGrid:
+    """The `VertexGrid` of ``panel_set``'s vertices (exact equality of coordinates)."""
+    values, row_body, row_axis = [], [], []
+    rows = np.full((len(panel_set.p_BV_B), 3), -1, np.int64)
+    n_rows = 0
+    for b in range(panel_set.num_hulls):
+        idx = np.flatnonzero(panel_set.vertex_body == b)
+        V = panel_set.p_BV_B[idx]
+        axes = [np.unique(V[:, d], return_inverse=True) for d in range(3)]
+        if sum(len(u) for u, _ in axes) >= len(idx):
+            continue
+        for d, (u, inv) in enumerate(axes):
+            rows[idx, d] = n_rows + inv.ravel()
+            values.append(u)
+            row_body.append(np.full(len(u), b, np.int64))
+            row_axis.append(np.full(len(u), d, np.int64))
+            n_rows += len(u)
+    def cat(x, dt):
+        return np.ascontiguousarray(np.concatenate(x), dt) if x else np.zeros(0, dt)
+
+    return VertexGrid(cat(values, float), cat(row_body, np.int64), cat(row_axis, np.int64),
+                      rows)
 
 
 @njit(cache=True)

@@ -66,7 +66,7 @@ def wet_hulls(panel_set: PanelSet, bodies: list, R_WB: np.ndarray, p_WBo: np.nda
         depth_v = -p_WV[:, 2]
         extra = None
     else:
-        surface = waves.surface(p_WV)
+        surface = waves.hull_surface(p_WV, panel_set.grid, R_WB, p_WBo)
         depth_v = surface.zeta - p_WV[:, 2]
         extra = surface.pressure_correction
     panels = wet_panels(p_WV, panel_set.faces, depth_v, S_W, n_W, panel_set.area, extra)

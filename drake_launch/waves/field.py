@@ -29,7 +29,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from drake_launch.waves.kernels import surface_kinematics, water_acceleration, water_velocity
+from drake_launch.waves.kernels import (
+    _surface_kinematics,
+    phase_tables,
+    surface_kinematics,
+    water_acceleration,
+    water_velocity,
+)
 
 
 def wave_number(omega: np.ndarray, depth: float, g: float) -> np.ndarray:
@@ -156,6 +162,23 @@ class WaveField:
                                      np.zeros((N, 3)))
         return SurfaceKinematics(*surface_kinematics(P, *self._args(t), self.rho * self.g))
 
+    def hull_surface(self, p_WV: np.ndarray, grid, R_WB: np.ndarray, p_WBo: np.ndarray,
+                     t: float) -> SurfaceKinematics:
+        """`surface` at the vertices p_WV (N, 3) of rigid hulls at poses R_WB (nb, 3, 3),
+        p_WBo (nb, 3), whose body-frame coordinates are ``grid``
+        (`geometry.panels.VertexGrid`): the phase factors of a hull with few distinct
+        coordinates come from one table per axis (`waves.kernels.phase_tables`), the
+        same values to rounding (~1e-15 of the amplitudes)."""
+        P = np.ascontiguousarray(p_WV, dtype=float)
+        if self.is_still:
+            return self.surface(P, t)
+        a, w, k, kx, ky, phase, t, h = self._args(t)
+        Tc, Ts = phase_tables(grid.values, grid.row_body, grid.row_axis,
+                              np.ascontiguousarray(R_WB, dtype=float),
+                              np.ascontiguousarray(p_WBo, dtype=float), kx, ky, phase, w, t)
+        return SurfaceKinematics(*_surface_kinematics(P, grid.rows, Tc, Ts, a, w, k, kx, ky,
+                                                      phase, t, h, self.rho * self.g))
+
     def elevation(self, p_W: np.ndarray, t: float) -> np.ndarray:
         """ζ at the horizontal positions of points p_W (N, ≥2) [m]."""
         P = np.atleast_2d(p_W)
@@ -207,6 +230,9 @@ class WaveSnapshot:
 
     def surface(self, p_W: np.ndarray) -> SurfaceKinematics:
         return self.field.surface(p_W, self.t)
+
+    def hull_surface(self, p_WV, grid, R_WB, p_WBo) -> SurfaceKinematics:
+        return self.field.hull_surface(p_WV, grid, R_WB, p_WBo, self.t)
 
     def velocity(self, p_W: np.ndarray):
         return self.field.velocity(p_W, self.t)

@@ -111,6 +111,48 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
     a, w, k, kx, ky, phase: (m,) amplitude [m] (start-up ramp applied), ω, k, k cos β,
     k sin β, φ; t [s]; h water depth [m] (h <= 0: deep); rho_g = ρ g [N/m³].
     """
+    no_rows = np.full((P.shape[0], 3), -1, np.int64)
+    no_table = np.zeros((0, a.shape[0]))
+    return _surface_kinematics(P, no_rows, no_table, no_table, a, w, k, kx, ky, phase, t,
+                               h, rho_g)
+
+
+@njit(cache=True, fastmath=FAST)
+def phase_tables(values, row_body, row_axis, R_WB, p_WBo, kx, ky, phase, w, t):
+    """(cos, sin) tables (n_rows, m) of the phase factors of points on rigid bodies whose
+    body-frame coordinates take few distinct values (`VertexGrid`).
+
+    A point p_WV = R_WB p_BV + p_WBo of body B has the phase θ_j = k_j · p_WV + φ_j − ω_j t
+    (k_j = (k_x, k_y, 0)_j in W) = φ_Bj + Σ_d κ_Bj,d p_BV,d with κ_Bj = R_WBᵀ k_j and
+    φ_Bj = k_j · p_WBo + φ_j − ω_j t, so e^{iθ_j} is the product of one factor per axis d
+    of B. Row r holds e^{i κ_Bj,d u} for the value u = values[r] on axis d = row_axis[r]
+    of body B = row_body[r] (with e^{iφ_Bj} folded into the axis-0 rows): a point's
+    e^{iθ_j} is then two complex products of its three rows, in place of a sine and a
+    cosine of its own."""
+    n_rows = values.shape[0]
+    m = kx.shape[0]
+    Tc = np.empty((n_rows, m))
+    Ts = np.empty((n_rows, m))
+    c0 = phase - w * t
+    for r in range(n_rows):
+        b = row_body[r]
+        d = row_axis[r]
+        u = values[r]
+        for j in range(m):
+            kap = R_WB[b, 0, d] * kx[j] + R_WB[b, 1, d] * ky[j]
+            th = kap * u
+            if d == 0:
+                th += kx[j] * p_WBo[b, 0] + ky[j] * p_WBo[b, 1] + c0[j]
+            s, c = _sincos(th)
+            Tc[r, j] = c
+            Ts[r, j] = s
+    return Tc, Ts
+
+
+@njit(cache=True, fastmath=FAST)
+def _surface_kinematics(P, rows, Tc, Ts, a, w, k, kx, ky, phase, t, h, rho_g):
+    """`surface_kinematics`, the phase factors of point i taken from the rows rows[i] of
+    the tables Tc, Ts (`phase_tables`) where rows[i, 0] >= 0, else computed directly."""
     n = P.shape[0]
     m = a.shape[0]
     zeta = np.zeros(n)
@@ -134,14 +176,31 @@ def surface_kinematics(P, a, w, k, kx, ky, phase, t, h, rho_g):
         s_t = 0.0
         s_x = 0.0
         s_y = 0.0
-        for j in range(m):
-            s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
-            C[j] = c
-            S[j] = s
-            s0 += a[j] * c
-            s_t += aw[j] * s
-            s_x -= akx[j] * s
-            s_y -= aky[j] * s
+        rx = rows[i, 0]
+        if rx < 0:
+            for j in range(m):
+                s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
+                C[j] = c
+                S[j] = s
+                s0 += a[j] * c
+                s_t += aw[j] * s
+                s_x -= akx[j] * s
+                s_y -= aky[j] * s
+        else:
+            ry = rows[i, 1]
+            rz = rows[i, 2]
+            for j in range(m):
+                # e^{iθ} = e^{i(φ + κ_x u_x)} e^{iκ_y u_y} e^{iκ_z u_z}
+                cxy = Tc[rx, j] * Tc[ry, j] - Ts[rx, j] * Ts[ry, j]
+                sxy = Ts[rx, j] * Tc[ry, j] + Tc[rx, j] * Ts[ry, j]
+                c = cxy * Tc[rz, j] - sxy * Ts[rz, j]
+                s = sxy * Tc[rz, j] + cxy * Ts[rz, j]
+                C[j] = c
+                S[j] = s
+                s0 += a[j] * c
+                s_t += aw[j] * s
+                s_x -= akx[j] * s
+                s_y -= aky[j] * s
         zeta[i] = s0
         zt[i] = s_t
         zx[i] = s_x
