@@ -61,6 +61,7 @@ class ShipMotion:
     def __init__(self, field: WaveField, rao: RaoTable | None, p_SR_S, X_WS0: RigidTransform,
                  forward_speed: float):
         self.field = field
+        self._last = None  # (t, ShipState) of the last call to `state`
         self.p_SR = np.asarray(p_SR_S, float)
         self.U = np.array([-forward_speed, 0.0, 0.0])
         self.p_R0 = X_WS0.multiply(self.p_SR)
@@ -99,7 +100,17 @@ class ShipMotion:
         return x, xd, xdd
 
     def state(self, t: float) -> ShipState:
-        """Pose, spatial velocity and spatial acceleration of the ship frame (W)."""
+        """Pose, spatial velocity and spatial acceleration of the ship frame (W). The last
+        time's state is kept: a Runge–Kutta step starts at the time its predecessor's last
+        stage ended (about 3 in 10 calls in a rough-sea launch)."""
+        last = self._last
+        if last is not None and last[0] == t:
+            return last[1]
+        state = self._state(t)
+        self._last = (t, state)
+        return state
+
+    def _state(self, t: float) -> ShipState:
         x, xd, xdd = self.dof(t)
         rpy = x[3:]
         R_SS = RollPitchYaw(rpy).ToRotationMatrix().matrix()  # small rotation about R
