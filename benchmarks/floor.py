@@ -123,9 +123,10 @@ def floor_diagram(ld, state):
     return b.Build(), plant
 
 
-def topology_floor(ld, states, blocks: int = 5, repeat: int = 10) -> dict:
+def topology_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict:
     """µs per `EvalTimeDerivatives` of the launch Diagram ``ld`` (``real_us``) and of its
-    floor Diagram (``floor_us``) at plant states ``states`` (module docstring)."""
+    floor Diagram (``floor_us``) at plant states ``states`` and their times ``times``
+    (module docstring)."""
     floor, floor_plant = floor_diagram(ld, states[len(states) // 2])
     cases = [(ld.diagram, ld.plant, ld.create_context()),
              (floor, floor_plant, floor.CreateDefaultContext())]
@@ -135,7 +136,8 @@ def topology_floor(ld, states, blocks: int = 5, repeat: int = 10) -> dict:
             pc = plant.GetMyMutableContextFromRoot(ctx)
             t0 = time.perf_counter()
             for _ in range(repeat):
-                for x in states:
+                for t, x in zip(times, states, strict=True):
+                    ctx.SetTime(t)
                     plant.SetPositionsAndVelocities(pc, x)
                     diagram.EvalTimeDerivatives(ctx)
             best[k] = min(best[k], (time.perf_counter() - t0) / (repeat * len(states)))
@@ -154,8 +156,8 @@ def main(argv=None) -> int:
     ld = make_launch_diagram(load_scenario(args.scenario, args.set))
     r = run_launch(launch=ld)
     rec = ld.systems["recorder"]
-    states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 20).astype(int)]
-    f = topology_floor(ld, states)
+    pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
+    f = topology_floor(ld, [rec.x[i] for i in pick], [rec.t[i] for i in pick])
     st = r.stats
     n = st["num_derivative_evaluations"]
     print(f"{Path(args.scenario).name}: {n} evaluations, "

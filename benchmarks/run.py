@@ -78,8 +78,9 @@ def launch_figures(path: Path, repeat: int) -> dict:
             best = r
     st = best.stats
     rec = ld.systems["recorder"]
-    states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 20).astype(int)]
-    floor = topology_floor(ld, states)
+    pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
+    states = [rec.x[i] for i in pick]
+    floor = topology_floor(ld, states, [rec.t[i] for i in pick])
     return dict(result=best, ratio=st["simulated_time"] / st["wall_time"],
                 eval_us=floor["real_us"], floor_us=floor["floor_us"],
                 # the floor's time for this run's evaluations: the highest ratio the

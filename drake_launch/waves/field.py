@@ -168,8 +168,13 @@ class WaveField:
         p_WBo (nb, 3), whose body-frame coordinates are ``grid``
         (`geometry.panels.VertexGrid`): the phase factors of a hull with few distinct
         coordinates come from one table per axis (`waves.kernels.phase_tables`), the
-        same values to rounding (~1e-15 of the amplitudes)."""
+        same values to rounding: the phase is summed in another order, ~|θ| 2⁻⁵² per
+        component, which the depth profiles' `_exp_neg` amplifies in the pressure and
+        velocity (tests/waves/test_hull_surface.py: ≲ 2e-12 and 1e-11 of their scale)."""
         P = np.ascontiguousarray(p_WV, dtype=float)
+        if grid.rows.shape != (P.shape[0], 3):
+            raise ValueError(f"hull_surface: {P.shape[0]} points but a grid of "
+                             f"{grid.rows.shape[0]} vertices")
         if self.is_still:
             return self.surface(P, t)
         a, w, k, kx, ky, phase, t, h = self._args(t)

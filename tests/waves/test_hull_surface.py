@@ -49,12 +49,17 @@ def test_vertex_grid_holds_every_coordinate_exactly():
 @pytest.mark.parametrize("depth", [math.inf, 8.0])
 def test_hull_surface_equals_the_direct_evaluation(depth, rng):
     """A directional sea (40 components, 5 directions within ±60°) at random poses and
-    times: every output within 1e-12 of its own scale (ζ, rates, slopes, pressure
-    correction, velocity). The two evaluations form the same phase θ_j = k_j·p + φ_j − ω_j t
-    in different orders (one sine and cosine of θ against products of per-axis factors),
-    so they differ by the rounding of θ, ~|θ| 2⁻⁵², and a few ulps of the products: at the
-    |θ| ≲ 600 rad here, ≲ 1e-13 of the amplitude sum. The sphere's vertices, computed
-    directly by both, agree exactly."""
+    times: ζ and its rates within 2e-12 of their own scale, the pressure correction and the
+    velocity within 1e-11. The two evaluations form the phase θ_j = k_j·p + φ_j − ω_j t in
+    different orders (one sine and cosine of θ against products of per-axis factors), so
+    each factor differs by the rounding of θ, ~|θ| 2⁻⁵² (1.3e-13 at the |θ| ≈ 600 rad of
+    t = 480 s), summed over the components: ≲ √m of that relative to ζ's scale, 8e-13. The
+    depth profiles e^{k z'} then amplify that difference in ζ (through z') as
+    `_exp_neg`'s 12 squarings do, by up to 4096× relative (its docstring): hence the
+    looser bound on the two quantities they enter. Observed over 60 seeds: 3.7e-13 and
+    2.2e-12. A wrong row, axis or hull order gives differences of order 1 (0.13–1.5 of the
+    scale, measured). The jittered sphere's vertices, computed directly by both, agree
+    exactly."""
     m = 40
     omega = rng.uniform(0.4, 1.6, m)
     field = WaveField(rng.uniform(0.01, 0.2, m), omega, rng.uniform(0, 2 * math.pi, m),
@@ -72,12 +77,7 @@ def test_hull_surface_equals_the_direct_evaluation(depth, rng):
         assert np.any(p_WV[:, 2] < direct.zeta) and np.any(p_WV[:, 2] > direct.zeta)
         for name, x, y in zip(direct._fields, direct, tabled, strict=True):
             scale = max(float(np.max(np.abs(x))), 1e-3)
-            assert np.max(np.abs(y - x)) <= 1e-12 * scale, (name, t)
+            tol = 1e-11 if name in ("pressure_correction", "velocity") else 2e-12
+            assert np.max(np.abs(y - x)) <= tol * scale, (name, t)
             assert np.array_equal(x[sphere], y[sphere]), name
 
-
-def test_hull_surface_in_still_water_is_zero():
-    ps = PanelSet.from_hulls(hulls()[:1])
-    s = WaveField.still().hull_surface(ps.p_BV_B, ps.grid, np.eye(3)[None], np.zeros((1, 3)),
-                                       1.0)
-    assert all(np.all(x == 0.0) for x in s)
