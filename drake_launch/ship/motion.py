@@ -26,25 +26,87 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from numba import njit
+from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_launch.forces.kernels import cross3
+from drake_launch.forces.kernels import cross
 from drake_launch.ship.rao import RaoTable
 from drake_launch.waves.field import WaveField
 
 O_TO_S = np.array([-1.0, -1.0, 1.0, -1.0, -1.0, 1.0])
 
 
+@njit(cache=True)
 def _N(rpy, rpy_dt):
     """ω_W = N(rpy) ṙpy for R = Rz(yaw) Ry(pitch) Rx(roll), and Ṅ ṙpy."""
-    _, p, y = rpy
+    p, y = rpy[1], rpy[2]
     cp, sp, cy, sy = math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    N = np.array([[cy * cp, -sy, 0.0], [sy * cp, cy, 0.0], [-sp, 0.0, 1.0]])
+    N = np.zeros((3, 3))
+    N[0, 0], N[0, 1] = cy * cp, -sy
+    N[1, 0], N[1, 1] = sy * cp, cy
+    N[2, 0], N[2, 2] = -sp, 1.0
     pd, yd = rpy_dt[1], rpy_dt[2]
-    Nd = np.array([[-sy * yd * cp - cy * sp * pd, -cy * yd, 0.0],
-                   [cy * yd * cp - sy * sp * pd, -sy * yd, 0.0],
-                   [-cp * pd, 0.0, 0.0]])
+    Nd = np.zeros((3, 3))
+    Nd[0, 0], Nd[0, 1] = -sy * yd * cp - cy * sp * pd, -cy * yd
+    Nd[1, 0], Nd[1, 1] = cy * yd * cp - sy * sp * pd, -sy * yd
+    Nd[2, 0] = -cp * pd
     return N, Nd @ rpy_dt
+
+
+@njit(cache=True)
+def _rotation_rpy(rpy):
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (Drake's `RollPitchYaw`, extrinsic X-Y-Z)."""
+    c1, s1 = math.cos(rpy[0]), math.sin(rpy[0])
+    c2, s2 = math.cos(rpy[1]), math.sin(rpy[1])
+    c3, s3 = math.cos(rpy[2]), math.sin(rpy[2])
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = c2 * c3, s1 * s2 * c3 - c1 * s3, c1 * s2 * c3 + s1 * s3
+    R[1, 0], R[1, 1], R[1, 2] = c2 * s3, s1 * s2 * s3 + c1 * c3, c1 * s2 * s3 - s1 * c3
+    R[2, 0], R[2, 1], R[2, 2] = -s2, s1 * c2, c1 * c2
+    return R
+
+
+@njit(cache=True)
+def _dof_kernel(t, r, rd, rdd, we, psi, aH):
+    """(x, ẋ, ẍ) (6,) each of `ShipMotion.dof`: x = r Re Σ a H e^{i(ω_e t − ψ)} and its
+    derivatives with the ramp r(t) (module docstring)."""
+    f = np.zeros(6)
+    fd = np.zeros(6)
+    fdd = np.zeros(6)
+    for i in range(we.shape[0]):
+        c = math.cos(we[i] * t - psi[i])
+        s = math.sin(we[i] * t - psi[i])
+        for d in range(6):
+            h = aH[i, d]
+            re = c * h.real - s * h.imag  # Re(e a H)
+            im = c * h.imag + s * h.real  # Im(e a H)
+            f[d] += re
+            fd[d] -= we[i] * im  # Re(iω e a H)
+            fdd[d] -= we[i] * we[i] * re  # Re(−ω² e a H)
+    return r * f, rd * f + r * fd, rdd * f + 2.0 * rd * fd + r * fdd
+
+
+@njit(cache=True)
+def _state_kernel(t, x, xd, xdd, R_WS0, p_R0, U, p_SR):
+    """(R_WS, p_WSo, V_WS = [ω; v_So], A_WS = [α; a_So]) of the ship frame from the RAO
+    origin's motion (x, ẋ, ẍ) in S axes (`ShipMotion.state`)."""
+    rpy = x[3:].copy()
+    R = R_WS0 @ _rotation_rpy(rpy)  # small rotation about R
+    N, Nd_rpyd = _N(rpy, xd[3:].copy())
+    w = R_WS0 @ (N @ xd[3:].copy())
+    alpha = R_WS0 @ (N @ xdd[3:].copy() + Nd_rpyd)
+    p_R = p_R0 + U * t + R_WS0 @ x[:3].copy()
+    v_R = U + R_WS0 @ xd[:3].copy()
+    a_R = R_WS0 @ xdd[:3].copy()
+    r = R @ p_SR
+    V = np.empty(6)
+    A = np.empty(6)
+    wr = np.array(cross(w, r))
+    V[:3] = w
+    V[3:] = v_R - wr
+    A[:3] = alpha
+    A[3:] = a_R - np.array(cross(alpha, r)) - np.array(cross(w, wr))
+    return R, p_R - r, V, A
 
 
 class ShipState(NamedTuple):
@@ -64,8 +126,8 @@ class ShipMotion:
         self._last = None  # (t, ShipState) of the last call to `state`
         self.p_SR = np.asarray(p_SR_S, float)
         self.U = np.array([-forward_speed, 0.0, 0.0])
-        self.p_R0 = X_WS0.multiply(self.p_SR)
-        self.R_WS0 = X_WS0.rotation().matrix()
+        self.p_R0 = np.ascontiguousarray(X_WS0.multiply(self.p_SR), dtype=float)
+        self.R_WS0 = np.ascontiguousarray(X_WS0.rotation().matrix(), dtype=float)
         n = field.amplitude.size
         if rao is None or n == 0:
             self.H = np.zeros((0, 6), complex)
@@ -82,8 +144,7 @@ class ShipMotion:
         # lag is behind that, i.e. H conjugated in the e^{i(ω_e t − ψ)} form used here.
         self.H = np.where(self.we[:, None] < 0.0, H.conj(), H)
         self.a = field.amplitude
-        self.aH = self.a[:, None] * self.H
-        self.we_powers = np.stack([np.ones_like(self.we), 1j * self.we, -(self.we**2)])
+        self.aH = np.ascontiguousarray(self.a[:, None] * self.H, dtype=complex)
 
     def dof(self, t: float):
         """(x, ẋ, ẍ) (6,) each: surge, sway, heave [m], roll, pitch, yaw [rad] in S axes
@@ -92,12 +153,7 @@ class ShipMotion:
             z = np.zeros(6)
             return z, z.copy(), z.copy()
         r, rd, rdd = self.field.ramp_derivatives(t)
-        e = np.exp(1j * (self.we * t - self.psi))  # (n,)
-        f, fd, fdd = (self.we_powers * e) @ self.aH  # Σ (1, iω, −ω²) e a H
-        x = r * f.real
-        xd = rd * f.real + r * fd.real
-        xdd = rdd * f.real + 2 * rd * fd.real + r * fdd.real
-        return x, xd, xdd
+        return _dof_kernel(float(t), r, rd, rdd, self.we, self.psi, self.aH)
 
     def state(self, t: float) -> ShipState:
         """Pose, spatial velocity and spatial acceleration of the ship frame (W). The last
@@ -112,19 +168,6 @@ class ShipMotion:
 
     def _state(self, t: float) -> ShipState:
         x, xd, xdd = self.dof(t)
-        rpy = x[3:]
-        R_SS = RollPitchYaw(rpy).ToRotationMatrix().matrix()  # small rotation about R
-        R = self.R_WS0 @ R_SS
-        N, Nd_rpyd = _N(rpy, xd[3:])
-        w = self.R_WS0 @ (N @ xd[3:])
-        alpha = self.R_WS0 @ (N @ xdd[3:] + Nd_rpyd)
-        p_R = self.p_R0 + self.U * t + self.R_WS0 @ x[:3]
-        v_R = self.U + self.R_WS0 @ xd[:3]
-        a_R = self.R_WS0 @ xdd[:3]
-        r = R @ self.p_SR
-        p_So = p_R - r
-        v_So = v_R - cross3(w, r)
-        a_So = a_R - cross3(alpha, r) - cross3(w, cross3(w, r))
-        X = RigidTransform(RotationMatrix(R), p_So)
-        return ShipState(X, np.concatenate([w, v_So]), np.concatenate([alpha, a_So]))
-
+        R, p_So, V, A = _state_kernel(float(t), x, xd, xdd, self.R_WS0, self.p_R0, self.U,
+                                      self.p_SR)
+        return ShipState(RigidTransform(RotationMatrix(R), p_So), V, A)
