@@ -163,6 +163,17 @@ def immersed_sections(mesh_W: trimesh.Trimesh, axis: np.ndarray, n: int) -> Sect
     return Sections(xs, dx, B, T, S, Y)
 
 
+# Results of `strip_added_mass` by the bytes of its inputs, the oldest dropped beyond
+# _MEMO_SIZE: a sweep's worker builds the same hulls at the same reference poses for
+# launch after launch, and the 2 × 40 mesh–plane cuts cost about 0.27 s per build.
+_MEMO: dict = {}
+_MEMO_SIZE = 64
+
+
+def _memo_key(*arrays) -> tuple:
+    return tuple((a.shape, a.dtype.str, a.tobytes()) for a in arrays)
+
+
 def strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: float,
                      n_strips: int = 40) -> np.ndarray:
     """6×6 added mass of ``hull`` at pose X_WB (4×4) about the point P of its body (p_BP in
@@ -170,9 +181,25 @@ def strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: fl
     orders spatial vectors (ω before v).
 
     The water surface is z_W = 0. Strips run along the horizontal projection of the body's
-    x axis (transverse sections), and along the other horizontal axis for surge.
+    x axis (transverse sections), and along the other horizontal axis for surge. The
+    result for the same inputs is computed once per process (a copy is returned).
     """
     X_WB = np.asarray(X_WB, float)
+    p_BP = np.asarray(p_BP, float)
+    key = (_memo_key(np.asarray(hull.vertices_B), np.asarray(hull.faces), X_WB, p_BP),
+           float(rho), int(n_strips))
+    A = _MEMO.get(key)
+    if A is None:
+        A = _strip_added_mass(hull, X_WB, p_BP, float(rho), int(n_strips))
+        if len(_MEMO) >= _MEMO_SIZE:
+            _MEMO.pop(next(iter(_MEMO)))
+        _MEMO[key] = A
+    return A.copy()
+
+
+def _strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: float,
+                      n_strips: int) -> np.ndarray:
+    """`strip_added_mass`, computed."""
     R = X_WB[:3, :3]
     mesh = hull.to_trimesh()
     mesh.apply_transform(X_WB)

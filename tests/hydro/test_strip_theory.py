@@ -86,3 +86,30 @@ def test_added_mass_rotates_with_the_body():
     Y[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]
     np.testing.assert_allclose(strip_added_mass(hull, Y, [0, 0, 0], RHO), A, rtol=1e-9,
                                atol=1e-6)
+
+
+def test_a_repeated_call_gives_the_computed_result_and_no_other():
+    """`strip_added_mass` keeps its results by input (a sweep rebuilds the same hulls): the
+    kept result is the computed one to the bit, a change of any input (the mesh, the
+    pose, the reference point, the density, the strips) is computed afresh, and a caller
+    changing the matrix it got does not change the next answer."""
+    from drake_launch.hydro import strip_theory
+
+    hull = make_box_hull("box", [-3, -1, -0.5], [3, 1, 0.5], 0.5)
+    X = np.eye(4)
+    X[2, 3] = -0.2
+    strip_theory._MEMO.clear()
+    A = strip_added_mass(hull, X, [0, 0, 0], RHO)
+    fresh = strip_theory._strip_added_mass(hull, X, np.zeros(3), RHO, 40)
+    assert np.array_equal(A, fresh)
+    A[:] = 0.0  # the caller's copy
+    assert np.array_equal(strip_added_mass(hull, X, [0, 0, 0], RHO), fresh)
+    deeper = X.copy()
+    deeper[2, 3] = -0.3
+    longer = make_box_hull("box", [-3, -1, -0.5], [3.5, 1, 0.5], 0.5)
+    for other in (strip_added_mass(longer, X, [0, 0, 0], RHO),
+                  strip_added_mass(hull, deeper, [0, 0, 0], RHO),
+                  strip_added_mass(hull, X, [1.0, 0, 0], RHO),
+                  strip_added_mass(hull, X, [0, 0, 0], 1000.0),
+                  strip_added_mass(hull, X, [0, 0, 0], RHO, n_strips=20)):
+        assert not np.allclose(other, fresh, rtol=1e-6, atol=0.0)
