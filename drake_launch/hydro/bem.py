@@ -658,12 +658,42 @@ def write_dataset(ds, path) -> Path:
     return path
 
 
+# Datasets read by `read_dataset`, by the file's resolved path, inode, times and size and
+# the key asked for: a sweep's worker reads the same files for launch after launch (~0.06 s
+# each). A file rewritten in place has new times, one replaced (`write_dataset` renames a
+# temporary file over it) a new inode: either is read again.
+_READ: dict = {}
+_READ_SIZE = 16
+READ_MEMO_SETTLE = 2.0  # [s] a file modified more recently than this is always read
+
+
 def read_dataset(path, expected_key: str | None = None):
     """Read a stored Dataset (complex values merged, fully loaded, file closed). With
-    ``expected_key``, a file whose stored key differs is refused."""
+    ``expected_key``, a file whose stored key differs is refused. A file read before and
+    unchanged since is not read again (a deep copy of what was read is returned)."""
+    path = Path(path)
+    try:
+        st = path.stat()
+        memo_key = (str(path.resolve()), st.st_ino, st.st_mtime_ns, st.st_ctime_ns,
+                    st.st_size, expected_key)
+        if time.time() - st.st_mtime < READ_MEMO_SETTLE:
+            memo_key = None  # changed moments ago: a file's times tick coarsely
+    except OSError:
+        memo_key = None
+    if memo_key is not None and memo_key in _READ:
+        return _READ[memo_key].copy(deep=True)
+    ds = _read_dataset(path, expected_key)
+    if memo_key is not None:
+        if len(_READ) >= _READ_SIZE:
+            _READ.pop(next(iter(_READ)))
+        _READ[memo_key] = ds.copy(deep=True)
+    return ds
+
+
+def _read_dataset(path: Path, expected_key: str | None):
+    """`read_dataset`, from the file."""
     import xarray as xr
 
-    path = Path(path)
     try:
         with xr.open_dataset(path, engine=NETCDF_ENGINE) as f:
             ds = f.load()

@@ -366,6 +366,43 @@ def test_bad_request_is_refused_in_one_line(change, words):
     assert "\n" not in str(e.value)
 
 
+def test_a_file_read_again_is_the_file_as_it_is_now(tmp_path):
+    """`read_dataset` keeps what it read from a file not modified in the last seconds: a
+    second read of the unchanged file gives the same values, as an independent copy
+    (changing it changes nothing read later); the file replaced by `write_dataset` with
+    other values, or rewritten in place, is read anew."""
+    import os
+    import shutil
+    import time
+
+    def settle(path, age):  # the file's times set `age` seconds into the past
+        t = time.time() - age
+        os.utime(path, (t, t))
+
+    req = box_request(omegas=(1.0,), directions=(0.0,))
+    ds = bem.compute_bem(req)
+    p = bem.write_dataset(ds, tmp_path / "a.nc")
+    settle(p, 3600)
+    bem._READ.clear()
+    first = bem.read_dataset(p, req.key)
+    assert len(bem._READ) == 1  # kept
+    first["added_mass"].values[...] = 0.0  # the caller's copy
+    again = bem.read_dataset(p, req.key)
+    np.testing.assert_array_equal(again["added_mass"].values, ds["added_mass"].values)
+    doubled = ds.copy(deep=True)
+    doubled["added_mass"] = 2.0 * ds["added_mass"]
+    bem.write_dataset(doubled, p)  # same size, a new file renamed over the old
+    settle(p, 3600)
+    np.testing.assert_array_equal(bem.read_dataset(p, req.key)["added_mass"].values,
+                                  2.0 * ds["added_mass"].values)
+    other = bem.write_dataset(ds, tmp_path / "b.nc")
+    with open(p, "r+b") as dst, open(other, "rb") as src:  # in place: the same inode
+        shutil.copyfileobj(src, dst)
+    settle(p, 1800)
+    np.testing.assert_array_equal(bem.read_dataset(p, req.key)["added_mass"].values,
+                                  ds["added_mass"].values)
+
+
 def test_storage_round_trip_keeps_complex_values_and_reads_capytaines_files(tmp_path):
     """Our NetCDF3 file round-trips every variable bit for bit (complex ones included),
     Capytaine's own merge reads it, and we read a file Capytaine itself exported."""
