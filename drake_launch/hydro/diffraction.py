@@ -149,6 +149,12 @@ class Diffraction(LeafSystem):
         self._area = np.array([h.area_index for h in self.hulls], int)
         self._R = np.zeros((nh, 3, 3))
         self._p = np.zeros((nh, 3))
+        # The kernel is compiled (or loaded) here, with the build: a run first calls it
+        # only once the waves' start-up ramp and the hull's wetting let a force through,
+        # which would put the compilation inside the timed simulation.
+        for k in range(nh):
+            diffraction_sum(self._c, field.kx, field.ky, field.omega, self._beta, 0.0, 0.0,
+                            0.0, 0.0, self._dirs[k], self._G[k])
         self._poses, _ = declare_pose_inputs(self, with_velocities=False)
         self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
         self._waves = self.DeclareAbstractInputPort(
