@@ -149,6 +149,15 @@ def phase_tables(values, row_body, row_axis, R_WB, p_WBo, kx, ky, phase, w, t):
     return Tc, Ts
 
 
+@njit(cache=True, fastmath=FAST, inline="always")
+def _add_phase(j, c, s, C, S, a, aw, akx, aky, s0, s_t, s_x, s_y):
+    """Keep component j's phase factor (C[j], S[j]) = (cos θ_j, sin θ_j) and add its terms
+    to the sums of ζ, ∂ζ/∂t, ∂ζ/∂x, ∂ζ/∂y (`surface_kinematics`)."""
+    C[j] = c
+    S[j] = s
+    return s0 + a[j] * c, s_t + aw[j] * s, s_x - akx[j] * s, s_y - aky[j] * s
+
+
 @njit(cache=True, fastmath=FAST)
 def _surface_kinematics(P, rows, Tc, Ts, a, w, k, kx, ky, phase, t, h, rho_g):
     """`surface_kinematics`, the phase factors of point i taken from the rows rows[i] of
@@ -180,12 +189,8 @@ def _surface_kinematics(P, rows, Tc, Ts, a, w, k, kx, ky, phase, t, h, rho_g):
         if rx < 0:
             for j in range(m):
                 s, c = _sincos(kx[j] * x + ky[j] * y + c0[j])
-                C[j] = c
-                S[j] = s
-                s0 += a[j] * c
-                s_t += aw[j] * s
-                s_x -= akx[j] * s
-                s_y -= aky[j] * s
+                s0, s_t, s_x, s_y = _add_phase(j, c, s, C, S, a, aw, akx, aky,
+                                               s0, s_t, s_x, s_y)
         else:
             ry = rows[i, 1]
             rz = rows[i, 2]
@@ -195,12 +200,8 @@ def _surface_kinematics(P, rows, Tc, Ts, a, w, k, kx, ky, phase, t, h, rho_g):
                 sxy = Ts[rx, j] * Tc[ry, j] + Tc[rx, j] * Ts[ry, j]
                 c = cxy * Tc[rz, j] - sxy * Ts[rz, j]
                 s = sxy * Tc[rz, j] + cxy * Ts[rz, j]
-                C[j] = c
-                S[j] = s
-                s0 += a[j] * c
-                s_t += aw[j] * s
-                s_x -= akx[j] * s
-                s_y -= aky[j] * s
+                s0, s_t, s_x, s_y = _add_phase(j, c, s, C, S, a, aw, akx, aky,
+                                               s0, s_t, s_x, s_y)
         zeta[i] = s0
         zt[i] = s_t
         zx[i] = s_x
