@@ -69,6 +69,7 @@ refused (:class:`BemCacheError`).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import math
 import os
@@ -658,12 +659,6 @@ def write_dataset(ds, path) -> Path:
     return path
 
 
-# Datasets read by `read_dataset`, by the file's resolved path, inode, times and size and
-# the key asked for: a sweep's worker reads the same files for launch after launch (~0.06 s
-# each). A file rewritten in place has new times, one replaced (`write_dataset` renames a
-# temporary file over it) a new inode: either is read again.
-_READ: dict = {}
-_READ_SIZE = 16
 READ_MEMO_SETTLE = 2.0  # [s] a file modified more recently than this is always read
 
 
@@ -674,20 +669,23 @@ def read_dataset(path, expected_key: str | None = None):
     path = Path(path)
     try:
         st = path.stat()
-        memo_key = (str(path.resolve()), st.st_ino, st.st_mtime_ns, st.st_ctime_ns,
-                    st.st_size, expected_key)
-        if time.time() - st.st_mtime < READ_MEMO_SETTLE:
-            memo_key = None  # changed moments ago: a file's times tick coarsely
     except OSError:
-        memo_key = None
-    if memo_key is not None and memo_key in _READ:
-        return _READ[memo_key].copy(deep=True)
-    ds = _read_dataset(path, expected_key)
-    if memo_key is not None:
-        if len(_READ) >= _READ_SIZE:
-            _READ.pop(next(iter(_READ)))
-        _READ[memo_key] = ds.copy(deep=True)
-    return ds
+        st = None
+    if st is None or time.time() - st.st_mtime < READ_MEMO_SETTLE:
+        return _read_dataset(path, expected_key)  # changed moments ago: times tick coarsely
+    return _read_kept(str(path.resolve()), st.st_ino, st.st_mtime_ns, st.st_ctime_ns,
+                      st.st_size, expected_key, str(path)).copy(deep=True)
+
+
+@functools.lru_cache(maxsize=16)
+def _read_kept(path: str, ino: int, mtime_ns: int, ctime_ns: int, size: int,
+               expected_key: str | None, shown: str):
+    """`_read_dataset`, kept by the file's resolved path, inode, times and size and the key
+    asked for (as `geometry.hull` keeps meshes): a sweep's worker reads the same files for
+    launch after launch (~0.06 s each). A file rewritten in place has new times, one
+    replaced (`write_dataset` renames a temporary file over it) a new inode: either is
+    read again."""
+    return _read_dataset(Path(shown), expected_key)
 
 
 def _read_dataset(path: Path, expected_key: str | None):

@@ -47,6 +47,7 @@ extension, stated here because strip theory proper gives no surge added mass.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -163,17 +164,6 @@ def immersed_sections(mesh_W: trimesh.Trimesh, axis: np.ndarray, n: int) -> Sect
     return Sections(xs, dx, B, T, S, Y)
 
 
-# Results of `strip_added_mass` by the bytes of its inputs, the oldest dropped beyond
-# _MEMO_SIZE: a sweep's worker builds the same hulls at the same reference poses for
-# launch after launch, and the 2 × 40 mesh–plane cuts cost about 0.27 s per build.
-_MEMO: dict = {}
-_MEMO_SIZE = 64
-
-
-def _memo_key(*arrays) -> tuple:
-    return tuple((a.shape, a.dtype.str, a.tobytes()) for a in arrays)
-
-
 def strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: float,
                      n_strips: int = 40) -> np.ndarray:
     """6×6 added mass of ``hull`` at pose X_WB (4×4) about the point P of its body (p_BP in
@@ -184,24 +174,30 @@ def strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: fl
     x axis (transverse sections), and along the other horizontal axis for surge. The
     result for the same inputs is computed once per process (a copy is returned).
     """
-    X_WB = np.asarray(X_WB, float)
-    p_BP = np.asarray(p_BP, float)
-    key = (_memo_key(np.asarray(hull.vertices_B), np.asarray(hull.faces), X_WB, p_BP),
-           float(rho), int(n_strips))
-    A = _MEMO.get(key)
-    if A is None:
-        A = _strip_added_mass(hull, X_WB, p_BP, float(rho), int(n_strips))
-        if len(_MEMO) >= _MEMO_SIZE:
-            _MEMO.pop(next(iter(_MEMO)))
-        _MEMO[key] = A
-    return A.copy()
+    V = np.ascontiguousarray(hull.vertices_B, float)
+    F = np.ascontiguousarray(hull.faces, np.int64)
+    X = np.ascontiguousarray(X_WB, float).reshape(4, 4)
+    p = np.ascontiguousarray(p_BP, float).reshape(3)
+    return _strip_added_mass_kept(V.tobytes(), V.shape, F.tobytes(), F.shape, X.tobytes(),
+                                  p.tobytes(), float(rho), int(n_strips)).copy()
 
 
-def _strip_added_mass(hull: HullMesh, X_WB: np.ndarray, p_BP: np.ndarray, rho: float,
-                      n_strips: int) -> np.ndarray:
-    """`strip_added_mass`, computed."""
+@functools.lru_cache(maxsize=64)
+def _strip_added_mass_kept(V: bytes, V_shape: tuple, F: bytes, F_shape: tuple, X: bytes,
+                           p: bytes, rho: float, n_strips: int) -> np.ndarray:
+    """`_strip_added_mass` of inputs given as bytes, kept per process: a sweep's worker
+    builds the same hulls at the same reference poses for launch after launch, and the
+    2 × 40 mesh–plane cuts cost about 0.27 s per build."""
+    return _strip_added_mass(np.frombuffer(V).reshape(V_shape),
+                             np.frombuffer(F, np.int64).reshape(F_shape),
+                             np.frombuffer(X).reshape(4, 4), np.frombuffer(p), rho, n_strips)
+
+
+def _strip_added_mass(vertices_B: np.ndarray, faces: np.ndarray, X_WB: np.ndarray,
+                      p_BP: np.ndarray, rho: float, n_strips: int) -> np.ndarray:
+    """`strip_added_mass` of the hull with these vertices and faces, computed."""
     R = X_WB[:3, :3]
-    mesh = hull.to_trimesh()
+    mesh = trimesh.Trimesh(np.array(vertices_B, float), faces, process=False)
     mesh.apply_transform(X_WB)
     p_WP = R @ np.asarray(p_BP, float) + X_WB[:3, 3]
     ex = R[:, 0].copy()

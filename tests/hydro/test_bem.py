@@ -383,9 +383,9 @@ def test_a_file_read_again_is_the_file_as_it_is_now(tmp_path):
     ds = bem.compute_bem(req)
     p = bem.write_dataset(ds, tmp_path / "a.nc")
     settle(p, 3600)
-    bem._READ.clear()
+    bem._read_kept.cache_clear()
     first = bem.read_dataset(p, req.key)
-    assert len(bem._READ) == 1  # kept
+    assert bem._read_kept.cache_info().currsize == 1  # kept
     first["added_mass"].values[...] = 0.0  # the caller's copy
     again = bem.read_dataset(p, req.key)
     np.testing.assert_array_equal(again["added_mass"].values, ds["added_mass"].values)

@@ -98,9 +98,10 @@ def test_a_repeated_call_gives_the_computed_result_and_no_other():
     hull = make_box_hull("box", [-3, -1, -0.5], [3, 1, 0.5], 0.5)
     X = np.eye(4)
     X[2, 3] = -0.2
-    strip_theory._MEMO.clear()
+    strip_theory._strip_added_mass_kept.cache_clear()
     A = strip_added_mass(hull, X, [0, 0, 0], RHO)
-    fresh = strip_theory._strip_added_mass(hull, X, np.zeros(3), RHO, 40)
+    fresh = strip_theory._strip_added_mass(hull.vertices_B, hull.faces, X, np.zeros(3),
+                                           RHO, 40)
     assert np.array_equal(A, fresh)
     A[:] = 0.0  # the caller's copy
     assert np.array_equal(strip_added_mass(hull, X, [0, 0, 0], RHO), fresh)
