@@ -52,7 +52,7 @@ def kinematic_columns(model, wave_field, t, X, A):
     module = model.bodies.get("module")
     mi = int(module.index()) if module is not None else None
     com_M = np.asarray(s.module.center_of_mass, float)
-    p_com, v_com, w, rpy, a_com, spec_M = (np.zeros((n, 3)) for _ in range(6))
+    p_com, rpy, a_com, spec_M = (np.zeros((n, 3)) for _ in range(4))
     alpha = A[:, mi, :3] if module is not None else np.zeros((n, 3))
     # The hinge's angle and rate are its q and v (`ramp_angle` without a hinge).
     if model.hinge is not None:
