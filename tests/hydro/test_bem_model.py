@@ -1,7 +1,8 @@
 """The `bem` hydrodynamic model in the Diagram (issue 10) against results our time-domain
 code did not produce: the free decay of the module box against the free decay computed in
-the frequency domain from Capytaine's A(ω) and B(ω) directly (and against the single-dof
-estimates ω²(M + A(ω)) = C, ζ = B/(2ω(M + A))); the radiation fits of the shipped
+the frequency domain from Capytaine's A(ω) and B(ω) directly, and against the single-dof
+estimates ω²(M + A(ω)) = C, ζ = B/(2ω(M + A)) (its damping ratio identified by a
+least-squares fit of one damped oscillation); the radiation fits of the shipped
 coefficients against those coefficients; a launch that comes to rest.
 
 The module floats free, its rotation centre at mid-length (heave and pitch decouple from
@@ -128,34 +129,54 @@ def test_free_decay_against_the_frequency_domain_solution(decays):
         assert zeta_td == pytest.approx(zeta_fd, rel=0.15)
 
 
+def damped_oscillation_fit(t, y, zeta0, w0):
+    """(ζ, ω_n) of the one damped oscillation y0 e^{−ζ ω_n t} cos(ω_n √(1 − ζ²) t + φ) that
+    fits the samples (t, y) best in least squares (scipy's `curve_fit`, started from ζ0,
+    ω0): the usual identification of a free decay by one mode."""
+    from scipy.optimize import curve_fit
+
+    def one_mode(t, a, zeta, wn, phase):
+        return a * np.exp(-zeta * wn * t) * np.cos(wn * np.sqrt(1 - zeta**2) * t + phase)
+
+    p, _ = curve_fit(one_mode, t - t[0], y, p0=[y[0], zeta0, w0, 0.0])
+    return p[1], p[2]
+
+
 def test_free_decay_against_the_single_dof_estimates(decays):
     """The issue's frequency-domain estimates of one uncoupled dof: ω_n from
-    ω²(M + A(ω)) = C and ζ = B(ω_n) / (2 ω_n (M + A(ω_n))) (`bem.natural_frequency`). The
-    free decay's period is the damped one, T_n / √(1 − ζ²): within 3 % in heave and pitch
-    (observed +2.0 %, +1.2 %). The damping ratio of the first cycle: within 15 % in heave
-    (observed +3.7 %). In pitch the decay is the sum of three modes of comparable damping
-    (the poles of the fitted model: ζ = 0.18, 0.31, 0.39), so no single-dof ζ describes
-    it: the first cycle's decrement gives 0.093 against the estimate's 0.124 (−25 %), the
-    first two cycles' 0.139 (+13 %); the estimate is asserted to lie between them."""
+    ω²(M + A(ω)) = C and ζ = B(ω_n) / (2 ω_n (M + A(ω_n))) (`bem.natural_frequency`).
+
+    - The free decay's period is the damped one, T_n / √(1 − ζ²): within 3 % in heave and
+      pitch (observed +2.0 %, +1.2 %).
+    - Its damping ratio, identified as that of the one damped oscillation fitted to the
+      decay by least squares over the first n natural periods: within 15 % in heave and
+      pitch for every window n = 2 … 4 (observed heave +8.8 … +13.6 %, pitch −2.6 …
+      +10.5 %). With B frequency-dependent the decay is not one exponential: its
+      decrement grows from cycle to cycle (the memory's start-up), so shorter windows
+      give less, and pitch's first-cycle logarithmic decrement gives 0.093 against the
+      estimate's 0.124 (−25 %, heave +3.7 %, asserted below for heave only). The exact
+      frequency-domain decay of the same coefficients (previous test) gives the same
+      figures within 1 %: the spread is the single-dof estimate's, not the time-domain
+      model's. The test fails with the memory force scaled by 0.8 (pitch fits −24 … −14 %,
+      heave −16 … −12 %) or by 1.2 (pitch +20 … +35 %, heave +37 … +42 %).
+    """
     s, heave, pitch = decays
     req, c = coefficients(s)
     m = s.module
     C_heave, C_pitch = bem.heave_pitch_stiffness(req)
     z = heave["module_z"] - (heave["module_z"][0] + 0.02)
-    wn, _, _, zeta = bem.natural_frequency(c, bem.HEAVE, m.mass, C_heave)
-    T, z1 = period_and_damping(heave.time, z)
-    assert T == pytest.approx(2 * math.pi / wn / math.sqrt(1 - zeta**2), rel=0.03)
-    assert z1 == pytest.approx(zeta, rel=0.15)
     th = np.radians(pitch["module_pitch_deg"])
-    wn, _, _, zeta = bem.natural_frequency(c, bem.PITCH, m.inertia[1], C_pitch)
-    T, z1 = period_and_damping(pitch.time, th)
-    assert T == pytest.approx(2 * math.pi / wn / math.sqrt(1 - zeta**2), rel=0.03)
-    # Two cycles: the decrement from the release to the second same-sign extremum.
-    d = np.diff(th)
-    ext = [i for i in np.flatnonzero(d[:-1] * d[1:] < 0) + 1 if th[i] > 0]
-    delta2 = math.log(th[0] / th[ext[1]]) / 2
-    z2 = delta2 / math.sqrt(4 * math.pi**2 + delta2**2)
-    assert z1 < zeta < z2
+    for dof, inertia, C, t, y in ((bem.HEAVE, m.mass, C_heave, heave.time, z),
+                                  (bem.PITCH, m.inertia[1], C_pitch, pitch.time, th)):
+        wn, _, _, zeta = bem.natural_frequency(c, dof, inertia, C)
+        T, z1 = period_and_damping(t, y)
+        assert T == pytest.approx(2 * math.pi / wn / math.sqrt(1 - zeta**2), rel=0.03)
+        if dof == bem.HEAVE:
+            assert z1 == pytest.approx(zeta, rel=0.15)
+        for n in (2.0, 2.5, 3.0, 3.5, 4.0):
+            keep = t - t[0] <= n * 2 * math.pi / wn
+            zeta_fit, _ = damped_oscillation_fit(t[keep], y[keep], zeta, wn)
+            assert zeta_fit == pytest.approx(zeta, rel=0.15), (dof, n, zeta_fit, zeta)
 
 
 @pytest.mark.parametrize("hull", ["module", "pontoon"])
