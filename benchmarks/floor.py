@@ -19,6 +19,7 @@ machine's speed drifts), and the best block of each counts.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
@@ -124,24 +125,108 @@ def floor_diagram(ld, state):
 
 
 def topology_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict:
-    """µs per `EvalTimeDerivatives` of the launch Diagram ``ld`` (``real_us``) and of its
-    floor Diagram (``floor_us``) at plant states ``states`` and their times ``times``
-    (module docstring)."""
+    """µs per `EvalTimeDerivatives` at plant states ``states`` and their times ``times``:
+    of the launch Diagram ``ld`` (``real_us``), of its floor Diagram (``floor_us``), and
+    the part of the real one spent inside the package's compiled kernels (``kernel_us``,
+    `KernelTimer`; ``kernel_calls`` per evaluation). The three are measured in
+    alternating blocks (the machine's speed drifts), and the best block of each counts."""
     floor, floor_plant = floor_diagram(ld, states[len(states) // 2])
     cases = [(ld.diagram, ld.plant, ld.create_context()),
-             (floor, floor_plant, floor.CreateDefaultContext())]
-    best = [np.inf, np.inf]
+             (floor, floor_plant, floor.CreateDefaultContext()),
+             (ld.diagram, ld.plant, ld.create_context())]
+    timer = KernelTimer()
+    best = [np.inf, np.inf, np.inf]
+    calls = 0.0
+    n = repeat * len(states)
     for _ in range(blocks):
         for k, (diagram, plant, ctx) in enumerate(cases):
             pc = plant.GetMyMutableContextFromRoot(ctx)
+            if k == 2:
+                timer.install()
+            try:
+                t0 = time.perf_counter()
+                for _ in range(repeat):
+                    for t, x in zip(times, states, strict=True):
+                        ctx.SetTime(t)
+                        plant.SetPositionsAndVelocities(pc, x)
+                        diagram.EvalTimeDerivatives(ctx)
+                wall = time.perf_counter() - t0
+            finally:
+                if k == 2:
+                    spent, count = timer.remove()
+            if k == 2:
+                best[2] = min(best[2], spent / n)
+                calls = count / n
+            else:
+                best[k] = min(best[k], wall / n)
+    return dict(real_us=best[0] * 1e6, floor_us=best[1] * 1e6, kernel_us=best[2] * 1e6,
+                kernel_calls=calls)
+
+
+class KernelTimer:
+    """Times every call of the package's compiled (numba) kernels from Python, their call
+    overhead included, while installed: each numba dispatcher bound in a ``drake_launch``
+    module is replaced by a timing wrapper (kernels called from compiled code run
+    natively, so nothing is counted twice). The wrapper's own intrusion, measured on a
+    compiled function that does nothing, is subtracted per call. With the floor this is
+    what no rewriting of the Python glue between the systems goes below."""
+
+    def __init__(self):
+        from numba import njit
+
+        self._spent = [0.0, 0]
+        nothing = njit(lambda a, b: a)
+        x = np.zeros(3)
+        nothing(x, 1.0)
+        probe = self._timed(nothing)
+        n = 20000
+        bare = np.inf
+        for _ in range(5):
             t0 = time.perf_counter()
-            for _ in range(repeat):
-                for t, x in zip(times, states, strict=True):
-                    ctx.SetTime(t)
-                    plant.SetPositionsAndVelocities(pc, x)
-                    diagram.EvalTimeDerivatives(ctx)
-            best[k] = min(best[k], (time.perf_counter() - t0) / (repeat * len(states)))
-    return dict(real_us=best[0] * 1e6, floor_us=best[1] * 1e6)
+            for _ in range(n):
+                nothing(x, 1.0)
+            bare = min(bare, (time.perf_counter() - t0) / n)
+        timed = np.inf
+        for _ in range(5):
+            self._spent[:] = [0.0, 0]
+            for _ in range(n):
+                probe(x, 1.0)
+            timed = min(timed, self._spent[0] / n)
+        self.overhead = max(timed - bare, 0.0)
+        self._patched = []
+
+    def _timed(self, kernel):
+        spent = self._spent
+
+        def call(*args, **kwargs):
+            t0 = time.perf_counter()
+            out = kernel(*args, **kwargs)
+            spent[0] += time.perf_counter() - t0
+            spent[1] += 1
+            return out
+
+        return call
+
+    def install(self):
+        from numba.core.registry import CPUDispatcher
+
+        self._spent[:] = [0.0, 0]
+        for name, module in list(sys.modules.items()):
+            if module is None or not (name == "drake_launch"
+                                      or name.startswith("drake_launch.")):
+                continue
+            for attr, obj in list(vars(module).items()):
+                if isinstance(obj, CPUDispatcher):
+                    self._patched.append((module, attr, obj))
+                    setattr(module, attr, self._timed(obj))
+
+    def remove(self) -> tuple[float, int]:
+        """Uninstall; (seconds spent in the kernels less the wrappers' intrusion, calls)."""
+        for module, attr, obj in self._patched:
+            setattr(module, attr, obj)
+        self._patched = []
+        spent, count = self._spent
+        return max(spent - count * self.overhead, 0.0), count
 
 
 def main(argv=None) -> int:
@@ -157,14 +242,17 @@ def main(argv=None) -> int:
     r = run_launch(launch=ld)
     rec = ld.systems["recorder"]
     pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
-    f = topology_floor(ld, [rec.x[i] for i in pick], [rec.t[i] for i in pick])
+    states, times = [rec.x[i] for i in pick], [rec.t[i] for i in pick]
+    f = topology_floor(ld, states, times)
     st = r.stats
     n = st["num_derivative_evaluations"]
     print(f"{Path(args.scenario).name}: {n} evaluations, "
           f"x{st['simulated_time'] / st['wall_time']:.1f} in the run; one evaluation "
-          f"{f['real_us']:.0f} µs, its Diagram's floor {f['floor_us']:.0f} µs; at this "
-          f"evaluation count the floor alone allows at most "
-          f"x{st['simulated_time'] / (f['floor_us'] * 1e-6 * n):.0f}")
+          f"{f['real_us']:.0f} µs, its Diagram's floor {f['floor_us']:.0f} µs, the compiled "
+          f"kernels {f['kernel_us']:.0f} µs ({f['kernel_calls']:.0f} calls); at this evaluation "
+          f"count the floor alone allows at most "
+          f"x{st['simulated_time'] / (f['floor_us'] * 1e-6 * n):.0f}, the floor and the "
+          f"kernels x{st['simulated_time'] / ((f['floor_us'] + f['kernel_us']) * 1e-6 * n):.0f}")
     return 0
 
 

@@ -14,7 +14,10 @@ Rows (measured on this machine, in this run; nothing is read from earlier runs):
   with its inputs fixed (`bench_scenario1.per_system_cost`). Beside them, the floor of the
   Diagram's wiring (`floor.py`: the same Diagram with every Python system reduced to
   reading its inputs and writing stored outputs) and the highest ratio it allows at the
-  run's evaluation count, whatever the physics costs.
+  run's evaluation count, whatever the physics costs; and the time spent inside the
+  compiled kernels (`floor.KernelTimer`, in the same alternating blocks), with which that
+  floor gives the highest ratio any rewriting of the Python between the systems could
+  reach at this evaluation count.
 - **Accuracy** (skipped with --quick): each launch at its default settings against a
   tight-tolerance reference (runge_kutta5, accuracy 1e-7, max step 0.01 s): the
   water-entry time, the exit velocity (at the end of the last ramp contact), the peak
@@ -80,12 +83,19 @@ def launch_figures(path: Path, repeat: int) -> dict:
     rec = ld.systems["recorder"]
     pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
     states = [rec.x[i] for i in pick]
-    floor = topology_floor(ld, states, [rec.t[i] for i in pick])
+    times = [rec.t[i] for i in pick]
+    floor = topology_floor(ld, states, times)
+    bound_us = floor["floor_us"] + floor["kernel_us"]
     return dict(result=best, ratio=st["simulated_time"] / st["wall_time"],
                 eval_us=floor["real_us"], floor_us=floor["floor_us"],
                 # the floor's time for this run's evaluations: the highest ratio the
                 # wiring allows at this evaluation count, with the physics free
                 floor_ratio=st["simulated_time"] / (floor["floor_us"] * 1e-6
+                                                    * st["num_derivative_evaluations"]),
+                kernel_us=floor["kernel_us"], kernel_calls=floor["kernel_calls"],
+                # ... and with the compiled kernels' own time added: the highest ratio
+                # any Python glue between the systems could reach
+                bound_ratio=st["simulated_time"] / (bound_us * 1e-6
                                                     * st["num_derivative_evaluations"]),
                 wall=st["wall_time"], steps=st["num_steps"],
                 evals=st["num_derivative_evaluations"],
@@ -187,9 +197,13 @@ def main(argv=None) -> int:
             f"{k} {v:.0f}" for k, v in sorted(f["systems"].items(), key=lambda kv: -kv[1])))
         print(f"  one evaluation outside the Simulator {f['eval_us']:.0f} µs; the Diagram's "
               f"wiring with no work in its systems (benchmarks/floor.py) {f['floor_us']:.0f} "
-              f"µs, which at {f['evals']} evaluations allows at most x{f['floor_ratio']:.0f}")
+              f"µs, which at {f['evals']} evaluations allows at most x{f['floor_ratio']:.0f}; "
+              f"the compiled kernels {f['kernel_us']:.0f} µs ({f['kernel_calls']:.0f} calls), "
+              f"with which the wiring allows at most x{f['bound_ratio']:.0f}")
         rows.append((f"{label}: ratio the wiring alone allows", f"{f['floor_ratio']:.0f}",
                      "—", None))
+        rows.append((f"{label}: ratio the wiring and the kernels allow",
+                     f"{f['bound_ratio']:.0f}", "—", None))
         if not args.quick:
             acc = accuracy(SCENARIOS / name, f["result"])
             worst = max(acc, key=lambda k: abs(acc[k]))
