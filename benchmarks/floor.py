@@ -12,8 +12,12 @@ derivatives. The recorder's stand-in reads nothing (the real one reads at step e
 What such a Diagram costs per `EvalTimeDerivatives` is Drake's Diagram, plant, cache and
 pybind port machinery for this wiring: no speed-up inside the systems goes below it.
 
-Both Diagrams are evaluated at the same recorded states, in alternating blocks (the
-machine's speed drifts), and the best block of each counts.
+Beside the floor, `KernelTimer` measures the time the real Diagram spends inside the
+package's compiled kernels (their calls from Python included): the floor plus that time is
+what one evaluation would cost with the same kernel calls and no Python glue at all between
+the systems. The real Diagram, the floor Diagram and the timed real Diagram are evaluated
+at the same recorded states, in alternating blocks (the machine's speed drifts), and the
+best block of each counts.
 """
 
 from __future__ import annotations
@@ -155,8 +159,8 @@ def topology_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict
                 if k == 2:
                     spent, count = timer.remove()
             if k == 2:
-                best[2] = min(best[2], spent / n)
-                calls = count / n
+                if spent / n < best[2]:
+                    best[2], calls = spent / n, count / n
             else:
                 best[k] = min(best[k], wall / n)
     return dict(real_us=best[0] * 1e6, floor_us=best[1] * 1e6, kernel_us=best[2] * 1e6,
@@ -169,7 +173,8 @@ class KernelTimer:
     module is replaced by a timing wrapper (kernels called from compiled code run
     natively, so nothing is counted twice). The wrapper's own intrusion, measured on a
     compiled function that does nothing, is subtracted per call. With the floor this is
-    what no rewriting of the Python glue between the systems goes below."""
+    what no rewriting of the Python glue between the systems goes below while it keeps
+    the same kernel calls (fusing calls would also save their dispatch)."""
 
     def __init__(self):
         from numba import njit
@@ -180,18 +185,24 @@ class KernelTimer:
         nothing(x, 1.0)
         probe = self._timed(nothing)
         n = 20000
-        bare = np.inf
+        bare = np.inf  # a plain call, the loop's own cost taken off
         for _ in range(5):
             t0 = time.perf_counter()
             for _ in range(n):
+                pass
+            t1 = time.perf_counter()
+            for _ in range(n):
                 nothing(x, 1.0)
-            bare = min(bare, (time.perf_counter() - t0) / n)
-        timed = np.inf
+            t2 = time.perf_counter()
+            bare = min(bare, ((t2 - t1) - (t1 - t0)) / n)
+        timed = np.inf  # the same call as the wrapper times it
         for _ in range(5):
             self._spent[:] = [0.0, 0]
             for _ in range(n):
                 probe(x, 1.0)
             timed = min(timed, self._spent[0] / n)
+        # What the timed interval adds to a call (the clock's own read): positive; a
+        # negative calibration is the machine's noise and is not subtracted.
         self.overhead = max(timed - bare, 0.0)
         self._patched = []
 
@@ -219,6 +230,9 @@ class KernelTimer:
                 if isinstance(obj, CPUDispatcher):
                     self._patched.append((module, attr, obj))
                     setattr(module, attr, self._timed(obj))
+        if not self._patched:
+            raise RuntimeError("KernelTimer: no numba kernel found in the drake_launch "
+                               "modules (nothing would be timed)")
 
     def remove(self) -> tuple[float, int]:
         """Uninstall; (seconds spent in the kernels less the wrappers' intrusion, calls)."""
@@ -226,7 +240,7 @@ class KernelTimer:
             setattr(module, attr, obj)
         self._patched = []
         spent, count = self._spent
-        return max(spent - count * self.overhead, 0.0), count
+        return spent - count * self.overhead, count
 
 
 def main(argv=None) -> int:

@@ -17,7 +17,7 @@ Rows (measured on this machine, in this run; nothing is read from earlier runs):
   run's evaluation count, whatever the physics costs; and the time spent inside the
   compiled kernels (`floor.KernelTimer`, in the same alternating blocks), with which that
   floor gives the highest ratio any rewriting of the Python between the systems could
-  reach at this evaluation count.
+  reach at this evaluation count with the same kernel calls.
 - **Accuracy** (skipped with --quick): each launch at its default settings against a
   tight-tolerance reference (runge_kutta5, accuracy 1e-7, max step 0.01 s): the
   water-entry time, the exit velocity (at the end of the last ramp contact), the peak
@@ -94,7 +94,7 @@ def launch_figures(path: Path, repeat: int) -> dict:
                                                     * st["num_derivative_evaluations"]),
                 kernel_us=floor["kernel_us"], kernel_calls=floor["kernel_calls"],
                 # ... and with the compiled kernels' own time added: the highest ratio
-                # any Python glue between the systems could reach
+                # any Python glue between the systems could reach with the same calls
                 bound_ratio=st["simulated_time"] / (bound_us * 1e-6
                                                     * st["num_derivative_evaluations"]),
                 wall=st["wall_time"], steps=st["num_steps"],

@@ -130,16 +130,17 @@ def test_free_decay_against_the_frequency_domain_solution(decays):
 
 
 def damped_oscillation_fit(t, y, zeta0, w0):
-    """(ζ, ω_n) of the one damped oscillation y0 e^{−ζ ω_n t} cos(ω_n √(1 − ζ²) t + φ) that
-    fits the samples (t, y) best in least squares (scipy's `curve_fit`, started from ζ0,
-    ω0): the usual identification of a free decay by one mode."""
+    """ζ of the one damped oscillation a e^{−ζ ω_n t} cos(ω_n √(1 − ζ²) t + φ) that fits
+    the samples (t, y) best in least squares (scipy's `curve_fit`, bounded to 0 < ζ < 1 and
+    ω_n > 0, started from ζ0, ω0): the usual identification of a free decay by one mode."""
     from scipy.optimize import curve_fit
 
     def one_mode(t, a, zeta, wn, phase):
         return a * np.exp(-zeta * wn * t) * np.cos(wn * np.sqrt(1 - zeta**2) * t + phase)
 
-    p, _ = curve_fit(one_mode, t - t[0], y, p0=[y[0], zeta0, w0, 0.0])
-    return p[1], p[2]
+    p, _ = curve_fit(one_mode, t - t[0], y, p0=[y[0], zeta0, w0, 0.0],
+                     bounds=([-np.inf, 1e-6, 1e-6, -math.pi], [np.inf, 0.999, np.inf, math.pi]))
+    return p[1]
 
 
 def test_free_decay_against_the_single_dof_estimates(decays):
@@ -151,32 +152,48 @@ def test_free_decay_against_the_single_dof_estimates(decays):
     - Its damping ratio, identified as that of the one damped oscillation fitted to the
       decay by least squares over the first n natural periods: within 15 % in heave and
       pitch for every window n = 2 … 4 (observed heave +8.8 … +13.6 %, pitch −2.6 …
-      +10.5 %). With B frequency-dependent the decay is not one exponential: its
-      decrement grows from cycle to cycle (the memory's start-up), so shorter windows
-      give less, and pitch's first-cycle logarithmic decrement gives 0.093 against the
-      estimate's 0.124 (−25 %, heave +3.7 %, asserted below for heave only). The exact
-      frequency-domain decay of the same coefficients (previous test) gives the same
-      figures within 1 %: the spread is the single-dof estimate's, not the time-domain
-      model's. The test fails with the memory force scaled by 0.8 (pitch fits −24 … −14 %,
-      heave −16 … −12 %) or by 1.2 (pitch +20 … +35 %, heave +37 … +42 %).
+      +10.5 %).
+    - The same fits of the exact frequency-domain decay of the same coefficients
+      (`frequency_domain_free_decay`) within 2 % of these (observed ≤ 0.7 %): the spread
+      between windows and against the estimate is the single-dof estimate's, not the
+      time-domain model's.
+
+    Why windows from two periods: with B frequency-dependent the decay is not one
+    exponential. It is the sum of the fitted model's modes (in pitch ζ = 0.18, 0.31, 0.39,
+    of comparable weight), and its decrement grows from cycle to cycle, so the first cycle
+    is dominated by that start-up. Pitch's first-cycle logarithmic decrement gives 0.093
+    against the estimate's 0.124 (−25 %; a one-period fit −34 %, 1.5 periods −15 %), the
+    exact frequency-domain decay the same; heave's first-cycle decrement is +3.7 %, and
+    asserted, but its fits reach +13.6 %, 1.4 points inside the tolerance. The test fails
+    with the memory force scaled by 0.8 (pitch fits −24 … −14 %, heave −16 … −12 %) or by
+    1.2 (pitch +20 … +35 %, heave +37 … +42 %).
     """
     s, heave, pitch = decays
     req, c = coefficients(s)
     m = s.module
     C_heave, C_pitch = bem.heave_pitch_stiffness(req)
+    dofs = [bem.SURGE, bem.HEAVE, bem.PITCH]
+    M = np.diag([m.mass, m.mass, m.inertia[1]])
+    C = np.diag([0.0, C_heave, C_pitch])
     z = heave["module_z"] - (heave["module_z"][0] + 0.02)
+    z_fd = frequency_domain_free_decay(c, dofs, M, C, np.array([0, -0.02, 0]), heave.time)[:, 1]
     th = np.radians(pitch["module_pitch_deg"])
-    for dof, inertia, C, t, y in ((bem.HEAVE, m.mass, C_heave, heave.time, z),
-                                  (bem.PITCH, m.inertia[1], C_pitch, pitch.time, th)):
-        wn, _, _, zeta = bem.natural_frequency(c, dof, inertia, C)
+    th_fd = frequency_domain_free_decay(c, dofs, M, C, np.array([0, 0, math.radians(1.0)]),
+                                        pitch.time)[:, 2]
+    for dof, inertia, K, t, y, y_fd in ((bem.HEAVE, m.mass, C_heave, heave.time, z, z_fd),
+                                        (bem.PITCH, m.inertia[1], C_pitch, pitch.time, th,
+                                         th_fd)):
+        wn, _, _, zeta = bem.natural_frequency(c, dof, inertia, K)
         T, z1 = period_and_damping(t, y)
         assert T == pytest.approx(2 * math.pi / wn / math.sqrt(1 - zeta**2), rel=0.03)
         if dof == bem.HEAVE:
             assert z1 == pytest.approx(zeta, rel=0.15)
         for n in (2.0, 2.5, 3.0, 3.5, 4.0):
             keep = t - t[0] <= n * 2 * math.pi / wn
-            zeta_fit, _ = damped_oscillation_fit(t[keep], y[keep], zeta, wn)
+            zeta_fit = damped_oscillation_fit(t[keep], y[keep], zeta, wn)
             assert zeta_fit == pytest.approx(zeta, rel=0.15), (dof, n, zeta_fit, zeta)
+            zeta_fd = damped_oscillation_fit(t[keep], y_fd[keep], zeta, wn)
+            assert zeta_fit == pytest.approx(zeta_fd, rel=0.02), (dof, n, zeta_fit, zeta_fd)
 
 
 @pytest.mark.parametrize("hull", ["module", "pontoon"])
