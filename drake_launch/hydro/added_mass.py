@@ -170,37 +170,45 @@ def _added_mass_system(M, rhs, v, J_Bo, R, p_BoBcm_B, bias_acc, A_C, r_C, scale,
 
 
 @njit(cache=True)
-def _solve_kernel(M, tau_rigid, tau_plant, v, J_all, W, w_slot, hull_slot, R, p_WBo, c_W,
-                  p_BoBcm_B, bias_acc, A_C, scale, kirchhoff, s0, vdot_s):
+def _solve_kernel(M, tau_rigid, tau_plant, v, J_all, wrenches, wrench_rows, w_slot, hull_slot,
+                  X_WB, areas, centroids, area_index, S0, p_BoBcm_B, bias_acc, A_C, kirchhoff,
+                  s0, vdot_s):
     """Compiled core of `AddedMass.solve` (module docstring): (v̇, τ = M v̇ − τ_plant,
     diag A_k (nh, 6)).
 
     τ_rigid (nv,): gravity − bias − joint damping and any forces given as lists, to which
-    Σ_r J_rᵀ W_r of the net wrench rows W (nw, 6) ([m_Bo; f], W) is added,
-    J_r = J_all[w_slot[r]]; τ_plant (nv,): what the plant adds itself (gravity − bias −
-    joint damping). J_all (nb, 6, nv):
-    the spatial-velocity Jacobians at the origins Bo of the bodies involved, in W. Hull k
-    sits on body hull_slot[k] at pose (R[k], p_WBo[k]) with its wetted centroid c_W[k] (W),
-    so r_C = R_WBᵀ (c − p_WBo) − p_BoBcm_B; bias_acc (nh, 6): J̇v at Bcm in W; A_C (nh, 6, 6):
-    A0 about the wetted part, body axes; scale (nh,): S/S0 (a hull with 0 is dry: nothing
-    of it is read). s0 >= 0: v̇[s0 : s0 + 6] = vdot_s imposed (the prescribed body).
+    Σ_r J_rᵀ W_r of the net wrench rows W_r = wrenches[wrench_rows[r]] ([m_Bo; f], W) is
+    added, J_r = J_all[w_slot[r]]; τ_plant (nv,): what the plant adds itself (gravity −
+    bias − joint damping). J_all (nb, 6, nv): the spatial-velocity Jacobians at the origins
+    Bo of the bodies involved, in W. Hull k sits on body hull_slot[k] at pose X_WB[k]
+    ([R_WB | p_WBo], 3 × 4) with wetted area areas[area_index[k]] and its centroid
+    centroids[3 area_index[k]:] (W), so that scale = S/S0[k] and
+    r_C = R_WBᵀ (c − p_WBo) − p_BoBcm_B; bias_acc (nh, 6): J̇v at Bcm in W; A_C
+    (nh, 6, 6): A0 about the wetted part, body axes (a hull with S = 0 is dry: nothing of
+    it is read). s0 >= 0: v̇[s0 : s0 + 6] = vdot_s imposed (the prescribed body).
     """
     tau = tau_rigid.copy()
     nv = tau.shape[0]
-    for r in range(W.shape[0]):
+    for r in range(wrench_rows.shape[0]):
         J = J_all[w_slot[r]]
+        row = wrenches[wrench_rows[r]]
         for c in range(nv):
             s = 0.0
             for j in range(6):
-                s += J[j, c] * W[r, j]
+                s += J[j, c] * row[j]
             tau[c] += s
-    nh = scale.shape[0]
+    nh = area_index.shape[0]
     J_h = np.zeros((nh, 6, nv))
     r_C = np.zeros((nh, 3))
+    R = np.zeros((nh, 3, 3))
+    scale = np.zeros(nh)
     for k in range(nh):
+        i = area_index[k]
+        scale[k] = areas[i] / S0[k]
         if scale[k] > 0.0:
             J_h[k] = J_all[hull_slot[k]]
-            r_C[k] = R[k].T @ (c_W[k] - p_WBo[k]) - p_BoBcm_B[k]
+            R[k] = X_WB[k, :, :3]
+            r_C[k] = R[k].T @ (centroids[3 * i:3 * i + 3] - X_WB[k, :, 3]) - p_BoBcm_B[k]
     K, b, diag = _added_mass_system(M, tau, v, J_h, R, p_BoBcm_B, bias_acc, A_C, r_C, scale,
                                     kirchhoff)
     if s0 < 0:
@@ -329,8 +337,8 @@ class AddedMass(LeafSystem):
         self._hull_frames = [self._frame(h.body_index) for h in self.hulls]
         self._area_index = np.array([h.area_index for h in self.hulls], np.int64)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
-        self._R = np.zeros((nh, 3, 3))
-        self._p = np.zeros((nh, 3))
+        self._hull_areas = [(h, int(h.area_index)) for h in self.hulls]
+        self._X = np.zeros((nh, 3, 4))
         self._bias = np.zeros((nh, 6))
         self._no_wrench = np.zeros((0, 6))
         self._no_vdot = np.zeros(6)
@@ -424,35 +432,34 @@ class AddedMass(LeafSystem):
             tau_rigid = tau_rigid + J.T @ w
         # Gather: one Jacobian per body involved, the pose and bias acceleration of each
         # wet hull; the rest is one compiled kernel.
-        scale = np.asarray(areas, float)[self._area_index] / self._S0
         J_all = self._J_all
         for slot, frame in enumerate(self._jac_frames):
             J_all[slot] = plant.CalcJacobianSpatialVelocity(ctx, kV, frame, self._zero,
                                                             self._world, self._world)
-        R, p, bias = self._R, self._p, self._bias
-        c = np.asarray(centroids, float).reshape(-1, 3)[self._area_index]
-        for k, h in enumerate(self.hulls):
-            if scale[k] <= 0.0:
+        areas = np.asarray(areas, float)
+        X_all, bias = self._X, self._bias
+        water = waves is not None and not waves.is_still
+        for k, (h, i) in enumerate(self._hull_areas):
+            if areas[i] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
                 continue
-            X = plant.EvalBodyPoseInWorld(ctx, self._hull_bodies[k]).GetAsMatrix34()
-            R[k] = X[:, :3]
-            p[k] = X[:, 3]
+            X = X_all[k] = plant.EvalBodyPoseInWorld(ctx, self._hull_bodies[k]).GetAsMatrix34()
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._hull_frames[k], h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
-            if waves is not None and not waves.is_still and h.water_acceleration:
+            if water and h.water_acceleration:
                 # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
-                p_cm = R[k] @ h.p_BoBcm_B + p[k]
+                p_cm = X[:, :3].copy() @ h.p_BoBcm_B + X[:, 3]
                 bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
-        W = self._no_wrench if wrenches is None else wrenches[self._moving_rows]
+        wrenches = self._no_wrench if wrenches is None else wrenches
         if self.prescribed is None:
             s0, vdot_s = -1, self._no_vdot
         else:
             ps, vdot_s = self.prescribed_acceleration(t, ctx)
             s0 = ps.start
         return AddedMassSolution(*_solve_kernel(
-            M, tau_rigid, tau_plant, v, J_all, W, self._moving_slots, self._hull_slots, R, p,
-            c, self._p_cm, bias, self._A_C, scale, self.kirchhoff, s0,
+            M, tau_rigid, tau_plant, v, J_all, wrenches, self._moving_rows, self._moving_slots,
+            self._hull_slots, X_all, areas, np.asarray(centroids, float), self._area_index,
+            self._S0, self._p_cm, bias, self._A_C, self.kirchhoff, s0,
             np.asarray(vdot_s, float)))
 
     def _calc_solution(self, context, value):
