@@ -120,10 +120,31 @@ def radiation_hulls(s, model) -> list:
     out = []
     for name, c in coeffs.items():
         fit = cached_fit(c, tol=h.radiation_tolerance, max_order=h.radiation_max_order)
+        if not fit.within_tol:
+            warn_fit_tolerance(name, fit, h.radiation_max_order)
         a = am[name]
         out.append(RadiationHull(name, a.body_index, np.asarray(c.p_BoBcm_B, float), a.S0,
                                  a.area_index, fit))
     return out
+
+
+def warn_fit_tolerance(name: str, fit, max_order: int) -> None:
+    """Warn (`radiation.RadiationFitWarning`) that hull ``name``'s radiation fit is used
+    with entries beyond its tolerance, naming them and the scenario keys."""
+    import warnings
+
+    from drake_launch.hydro.radiation import DOF_NAMES, RadiationFitWarning
+
+    missed = ", ".join(f"{DOF_NAMES[e.i]}-{DOF_NAMES[e.j]} {e.error:.3g} at order {e.order}"
+                       for e in fit.entries if e.error > fit.tol)
+    more = ("raise hydrodynamics.radiation_max_order (up to 40) or radiation_tolerance to "
+            "fit within it" if max_order < 40 else "raise hydrodynamics.radiation_tolerance "
+            "to silence this")
+    warnings.warn(RadiationFitWarning(
+        f"radiation fit of the {name} hull: {missed} (relative L2 error of B or A - A_inf), "
+        f"beyond the {fit.tol:.3g} asked (hydrodynamics.radiation_tolerance) up to order "
+        f"{max_order} (hydrodynamics.radiation_max_order); the fit is stable and passive "
+        f"and is used as it is; {more}"), stacklevel=2)
 
 
 def diffraction_hulls(s, model) -> list:

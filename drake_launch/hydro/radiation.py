@@ -726,7 +726,7 @@ def fit_radiation(omega, A, B, A_inf, tol: float = 0.05, max_order: int = 16,
             if e.error > tol:
                 raise DrakeLaunchError(
                     f"radiation: the {DOF_NAMES[e.i]}-{DOF_NAMES[e.j]} entry cannot be fitted "
-                    f"within {tol:.1%} up to order {max_order} (best {e.error:.2%} at order "
+                    f"within {tol:.3g} up to order {max_order} (best {e.error:.3g} at order "
                     f"{e.order}{', passive' if passive else ''}); raise max_order or tol")
     return fit
 
@@ -990,10 +990,19 @@ class RadiationSpec:
     wetting: str = "split"
 
 
+class RadiationFitWarning(UserWarning):
+    """A hull's radiation fit is used although an entry misses the tolerance asked."""
+
+
 def cached_fit(coeffs, tol: float = 0.05, max_order: int = 16) -> RadiationFit:
     """`fit_radiation` of a hull's `bem.BemCoefficients`, kept in the cache folder
     (`drake_launch.cache`, folder `radiation`) under the coefficients' key and the fit's
-    parameters: a fit takes seconds, a launch needs it at every build."""
+    parameters: a fit takes seconds, a launch needs it at every build.
+
+    An entry that misses ``tol`` up to ``max_order`` keeps its best fit (``within_tol`` is
+    then false, and the caller says so): both bounds are the user's, and the fit is still
+    stable and passive, so the memory force cannot add energy. A fit that is not both is
+    refused (DrakeLaunchError)."""
     import hashlib
     import pickle
 
@@ -1010,7 +1019,11 @@ def cached_fit(coeffs, tol: float = 0.05, max_order: int = 16) -> RadiationFit:
         except Exception:  # a damaged or foreign file: fit again and replace it
             pass
     fit = fit_radiation(coeffs.omega, coeffs.A, coeffs.B, coeffs.A_inf, tol=tol,
-                        max_order=max_order)
+                        max_order=max_order, strict=False)
+    if not (fit.is_stable and check_passivity(fit).passive):
+        raise DrakeLaunchError(f"radiation: the fit of the {coeffs.name} hull's BEM data is "
+                               "not stable and passive; change hydrodynamics."
+                               "radiation_tolerance or radiation_max_order")
     import os
     import tempfile
 
