@@ -285,7 +285,7 @@ def _cmd_stability(args) -> int:
 
     s = _load(args)
     from drake_launch.output.write import RunFolder, jsonable
-    from drake_launch.stability.maps import map_pngs, rows_csv, stability_map
+    from drake_launch.stability.maps import map_pngs, map_summary, rows_csv, stability_map
     from drake_launch.stability.study import check_stability_args, ramp_stability
 
     out = args.out if args.out is not None else str(Path("runs") / f"{s.name}_stability")
@@ -308,9 +308,7 @@ def _cmd_stability(args) -> int:
             for name, data in files.items():
                 folder.write(name, data)
             folder.commit()
-            n_bad = sum(1 for r in rows if r.get("converged") and not r.get("stable"))
-            print(f"{len(rows)} points, {n_bad} unstable; wrote "
-                  f"{folder.out / 'stability_map.csv'} and "
+            print(f"{map_summary(rows)}; wrote {folder.out / 'stability_map.csv'} and "
                   f"{len(set(r['module_station'] for r in rows))} maps")
             return 0
         r = ramp_stability(s, args.station, args.hinge_height, args.sea_level,

@@ -100,6 +100,20 @@ def _ok(row) -> bool:
     return bool(row.get("converged"))
 
 
+def failed(row) -> bool:
+    """A point whose study raised (its ``error`` says why), as opposed to one that has no
+    equilibrium."""
+    return bool(row.get("error"))
+
+
+def map_summary(rows: list[dict]) -> str:
+    """'N points, k unstable[, f failed (...)]' of a map's rows."""
+    n_bad = sum(1 for r in rows if r.get("converged") and not r.get("stable"))
+    n_failed = sum(1 for r in rows if failed(r))
+    also = f", {n_failed} failed (see the error column of stability_map.csv)" if n_failed else ""
+    return f"{len(rows)} points, {n_bad} unstable{also}"
+
+
 def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
     """One PNG per module station: hinge height × pontoon volume."""
     import matplotlib
@@ -135,13 +149,19 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
                   "cyan", "pontoon fully immersed"),
                  ("unstable", lambda r: r.get("converged") and not r.get("stable"), "x", "red",
                   "unstable"),
-                 ("none", lambda r: not r.get("converged"), "o", "black", "no equilibrium"))
+                 ("none", lambda r: not r.get("converged") and not failed(r), "o", "black",
+                  "no equilibrium"),
+                 ("failed", failed, "D", "magenta", "failed (see the CSV's error column)"))
         for _, test, m, c, label in marks:
             pts = [(r["hinge_height"], r["pontoon_volume"]) for r in sub if test(r)]
             if pts:
                 p = np.array(pts)
-                ax.scatter(p[:, 0], p[:, 1], marker=m, facecolors="none" if m in "so^v" else c,
-                           edgecolors=c, color=c, s=60, label=label, linewidths=1.5)
+                if m in "so^vD":  # hollow markers: the colour is their edge
+                    ax.scatter(p[:, 0], p[:, 1], marker=m, facecolors="none", edgecolors=c,
+                               s=60, label=label, linewidths=1.5)
+                else:  # a line marker ('x') has no face or edge of its own
+                    ax.scatter(p[:, 0], p[:, 1], marker=m, color=c, s=60, label=label,
+                               linewidths=1.5)
         where = "ramp alone" if st is None else f"module's trailing end {st:g} m down the ramp"
         ax.set_title(f"Ramp stability map ({scenario_name}): {where}")
         ax.set_xlabel("hinge height above still water [m]")

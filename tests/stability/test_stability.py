@@ -182,3 +182,22 @@ def test_pontoon_radiation_damps_the_ramp_pitch_as_the_linearisation_says():
     T_sim, z_sim = damped_fit(res.time[keep], res["ramp_angle_deg"][keep], T_lin, z_lin)
     assert T_sim == pytest.approx(T_lin, rel=0.02)
     assert z_sim == pytest.approx(z_lin, rel=0.10)
+
+
+def test_a_failed_map_point_is_counted_and_marked_apart_from_no_equilibrium():
+    """A point whose study raised (its `error` filled) is reported as failed in the
+    command's summary line and drawn with its own marker, not as 'no equilibrium'."""
+    from drake_launch.stability.maps import failed, map_pngs, map_summary
+
+    base = dict(module_station=None, pontoon_volume=52.26, equilibrium_angle_deg=20.0,
+                on_stop=False, pontoon="partly immersed")
+    rows = [dict(base, hinge_height=6.0, converged=False, error="radiation: ..."),
+            dict(base, hinge_height=7.0, converged=True, stable=True),
+            dict(base, hinge_height=8.0, converged=True, stable=False),
+            dict(base, hinge_height=9.0, converged=False)]
+    assert [failed(r) for r in rows] == [True, False, False, False]
+    assert map_summary(rows) == ("4 points, 1 unstable, 1 failed (see the error column of "
+                                 "stability_map.csv)")
+    assert map_summary(rows[1:]) == "3 points, 1 unstable"
+    png = map_pngs(rows, "test")["stability_map_ramp_alone.png"]
+    assert png.startswith(b"\x89PNG")
