@@ -285,7 +285,13 @@ def _cmd_stability(args) -> int:
 
     s = _load(args)
     from drake_launch.output.write import RunFolder, jsonable
-    from drake_launch.stability.maps import map_pngs, map_summary, rows_csv, stability_map
+    from drake_launch.stability.maps import (
+        bem_solves_needed,
+        map_pngs,
+        map_summary,
+        rows_csv,
+        stability_map,
+    )
     from drake_launch.stability.study import check_stability_args, ramp_stability
 
     out = args.out if args.out is not None else str(Path("runs") / f"{s.name}_stability")
@@ -302,6 +308,14 @@ def _cmd_stability(args) -> int:
     args._folder = folder
     try:
         if args.map:
+            n_bem = bem_solves_needed(s, hs, stations, vols, args.sea_level)
+            if n_bem is None or n_bem:
+                many = ("each distinct hinge height and pontoon volume not yet solved needs"
+                        if n_bem is None else f"{n_bem} hull state{'s' * (n_bem > 1)} "
+                        f"need{'s' * (n_bem == 1)}")
+                print(f"drake-launch: stability map: {many} a BEM solve with Capytaine "
+                      "first, about a minute each on 2 cores (kept in the cache for later "
+                      "runs)", file=sys.stderr, flush=True)
             rows = stability_map(s, hs, stations, vols, args.sea_level, workers=args.workers,
                                  progress=not args.no_progress)
             files = {"stability_map.csv": rows_csv(rows), **map_pngs(rows, s.name)}

@@ -86,6 +86,39 @@ def stability_map(s, hinge_heights, stations, volumes, sea_level=0.0, client=Non
     return rows
 
 
+#: Most distinct (hinge height, pontoon volume) pairs `bem_solves_needed` looks at: each
+#: costs a layout (~0.1 s), the solves it counts ~1 min each.
+MAX_BEM_CHECKS = 100
+
+
+def bem_solves_needed(s, hinge_heights, stations, volumes, sea_level=0.0) -> int | None:
+    """How many BEM solves (Capytaine, `hydro.bem`) the map's points need because their
+    hull's reference state is in neither the shipped files nor the cache: 0 when no hull
+    is on the `bem` model; None when there are more than MAX_BEM_CHECKS distinct (hinge
+    height, pontoon volume) pairs to look at."""
+    from drake_launch.hydro import bem
+    from drake_launch.model.layout import make_layout
+    from drake_launch.stability.equilibrium import stability_scenario
+
+    hulls = [h for h in ("module", "pontoon") if getattr(s, h).hydrodynamic_model == "bem"]
+    if not hulls:
+        return 0
+    pairs = [(h, v) for h in hinge_heights for v in volumes]
+    if len(pairs) > MAX_BEM_CHECKS:
+        return None
+    # The module's state does not depend on the ramp's: one station with a module stands
+    # for all.
+    with_module = next((st for st in stations if st is not None), None)
+    keys = set()
+    for h, v in pairs:
+        for st in {None, with_module}:
+            sc = stability_scenario(s, st, h, sea_level, v)
+            for name, req in bem.scenario_bem_requests(sc, make_layout(sc)).items():
+                if name in hulls and bem.find_stored(req) is None:
+                    keys.add(req.key)
+    return len(keys)
+
+
 def rows_csv(rows: list[dict]) -> str:
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(FIELDS) + ["error"], lineterminator="\n",

@@ -201,3 +201,18 @@ def test_a_failed_map_point_is_counted_and_marked_apart_from_no_equilibrium():
     assert map_summary(rows[1:]) == "3 points, 1 unstable"
     png = map_pngs(rows, "test")["stability_map_ramp_alone.png"]
     assert png.startswith(b"\x89PNG")
+
+
+def test_a_map_counts_the_bem_solves_its_points_need(tmp_path, monkeypatch):
+    """Before a map starts, the command says how many hull states have no stored BEM data
+    (each a Capytaine solve of about a minute): none for the paper model or the shipped
+    hinge height, one pontoon state per other hinge height (the module floats level
+    whatever the ramp does: no state of its own per point)."""
+    from drake_launch.cache import ENV
+    from drake_launch.stability.maps import bem_solves_needed
+
+    monkeypatch.setenv(ENV, str(tmp_path))  # an empty cache: only the shipped files
+    bem_s = make_scenario("module.hydrodynamic_model=bem", "pontoon.hydrodynamic_model=bem")
+    assert bem_solves_needed(make_scenario(), [6.0, 7.0], [None], [52.26]) == 0
+    assert bem_solves_needed(bem_s, [7.0], [None, 0.5], [52.26]) == 0
+    assert bem_solves_needed(bem_s, [6.0, 6.5, 7.0], [None, 0.5], [52.26]) == 2
