@@ -181,6 +181,10 @@ OVERRIDES = [  # --set key.path=value
          ["'simulation.duration'", "(0, 36000] s"]),
     Case("huge duration", run_args(str(SCENARIO1), "--set", "simulation.duration=1e12"),
          ["'simulation.duration'", "1e+12"]),
+    Case("a regular wave steeper than breaking",
+         run_args(str(SCENARIO1), "--set", "effects.waves=true", "--set",
+                  "waves.regular.height=0.5", "--set", "waves.regular.period=0.6"),
+         ["'waves.regular.height'", "Miche", "at most 0.0798 m"]),
 ]
 
 

@@ -46,6 +46,43 @@ def _stated_size(s: Scenario, name: str):
     return (s.ship.stern_length, s.ship.beam, s.ship.hinge_height + s.ship.draught)
 
 
+def check_sea_steepness(s: Scenario, source: str = "") -> None:
+    """Refuse a regular wave steeper than Miche's breaking limit (no such wave exists), and
+    warn of a sea state steeper than observed seas (`sea_states.SEA_STEEPNESS_WARN`)."""
+    import math
+    import warnings
+
+    if not s.effects.waves:
+        return
+    env = s.environment
+    depth = math.inf if env.water_depth is None else float(env.water_depth)
+    if s.waves.sea == "regular" and s.waves.regular.height > 0.0:
+        r = s.waves.regular
+        h_max = sea_states.breaking_height(r.period, depth, env.gravity)
+        if r.height > h_max:
+            raise ScenarioError(source, "waves.regular.height",
+                                f"{r.height:g} m at waves.regular.period = {r.period:g} s is "
+                                f"steeper than a wave can be: Miche's breaking limit "
+                                f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
+                                f"{h_max:.3g} m")
+    if s.waves.sea == "spectrum" and s.waves.spectrum.hs > 0.0:
+        sp = s.waves.spectrum
+        steep = sea_states.significant_steepness(sp.hs, sp.tp, env.gravity)
+        if steep > sea_states.SEA_STEEPNESS_WARN:
+            # One message for every caller (the CLI, the build, the run check the same
+            # scenario): shown once.
+            warnings.warn(SeaStateWarning(
+                f"waves.spectrum: Hs = {sp.hs:g} m at "
+                f"Tp = {sp.tp:g} s has Hs/lambda_p = 1/{1 / steep:.3g}, steeper than observed "
+                f"seas (1/{1 / sea_states.SEA_STEEPNESS_WARN:.3g}; severe seas lie near 1/16 "
+                "to 1/20): such a sea breaks, and linear waves do not describe it"),
+                stacklevel=2)
+
+
+class SeaStateWarning(UserWarning):
+    """A sea state outside the range where the linear wave model describes real seas."""
+
+
 def check_inputs(s: Scenario, source: str = "") -> None:
     """Read every file the scenario uses, with the readers the simulation uses (so each is
     checked before anything runs): the wave table or record (when the waves use it), the
@@ -61,6 +98,7 @@ def check_inputs(s: Scenario, source: str = "") -> None:
         except DrakeLaunchError as exc:  # a MeshError: the message names the mesh file
             raise ScenarioError(source, key, one_line(exc)) from None
 
+    check_sea_steepness(s, source)
     if s.effects.waves and s.waves.sea == "table":
         sea_states.table_components(s.waves.table)
     if s.effects.waves and s.waves.sea == "record":

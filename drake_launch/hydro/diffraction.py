@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 from numba import njit
@@ -72,6 +73,29 @@ def component_coefficients(hull: DiffractionHull, omega_i: np.ndarray) -> np.nda
     t = (wi - w[j]) / (w[j + 1] - w[j])
     out = F[:, j] * (1.0 - t)[None, :, None] + F[:, j + 1] * t[None, :, None]
     return np.transpose(out, (1, 0, 2))
+
+
+#: Share of the sea's variance above a hull's highest BEM frequency that is worth a word.
+BEYOND_BEM_WARN = 0.01
+
+
+class BemRangeWarning(UserWarning):
+    """A sea has a sizeable part of its energy beyond the frequencies of a hull's BEM data."""
+
+
+def warn_beyond_bem_frequencies(hull: DiffractionHull, field: WaveField) -> None:
+    """Warn (`BemRangeWarning`) when more than BEYOND_BEM_WARN of the sea's variance Σ a²/2
+    lies above the hull's highest BEM frequency, where `component_coefficients` holds F̂ at
+    its last value."""
+    a2 = np.asarray(field.amplitude, float) ** 2
+    w_max = float(hull.omega[-1])
+    share = float(a2[np.asarray(field.omega) > w_max].sum() / a2.sum()) if a2.sum() > 0 else 0.0
+    if share > BEYOND_BEM_WARN:
+        warnings.warn(BemRangeWarning(
+            f"diffraction of the {hull.name} hull: {share:.0%} of the sea's variance lies "
+            f"above its BEM data's highest frequency, {w_max:.3g} rad/s (periods below "
+            f"{2 * math.pi / w_max:.3g} s), where the BEM diffraction force is held at its "
+            "last value"), stacklevel=3)
 
 
 @njit(cache=True)
@@ -205,6 +229,8 @@ class Diffraction(LeafSystem):
         if field.is_still:
             return None
         hulls = diffraction_hulls(s, model)
+        for h in hulls:
+            warn_beyond_bem_frequencies(h, field)
         return DiffractionSpec(tuple(hulls)) if hulls else None
 
     @staticmethod

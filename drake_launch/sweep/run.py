@@ -203,6 +203,7 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
                         jobs.append((launch, sweep.scenario(launch)))
                     except ScenarioError as exc:
                         record(launch, "bad input", str(exc), finished=time.time())
+                _warn_steep_seas(jobs)
                 if jobs:
                     _run_jobs(c, jobs, sweep.keep_timeseries, record)
         finally:
@@ -213,6 +214,29 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
     return SweepReport(out=out, table=path, counts=dict(counts),
                        num_launches=len(sweep.launches), ran=len(todo), resumed=len(done),
                        wall_time=time.perf_counter() - t_start)
+
+
+def _warn_steep_seas(jobs) -> None:
+    """One warning for all the launches whose sea is steeper than observed seas
+    (`diagram.inputs.check_sea_steepness`); the workers leave it out of their launches."""
+    import warnings
+
+    from drake_launch.diagram.inputs import SeaStateWarning, check_sea_steepness
+
+    steep = []
+    for launch, scenario in jobs:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", SeaStateWarning)
+            check_sea_steepness(scenario)
+        if any(issubclass(w.category, SeaStateWarning) for w in caught):
+            steep.append((launch.launch_id, scenario.waves.spectrum))
+    if steep:
+        first, sp = steep[0]
+        warnings.warn(SeaStateWarning(
+            f"{len(steep)} of {len(jobs)} launches have a sea steeper than observed seas "
+            f"(Hs/lambda_p above 1/15, e.g. launch {first}: Hs {sp.hs:g} m, Tp {sp.tp:g} s); "
+            "they run, but such seas break and linear waves do not describe them"),
+            stacklevel=2)
 
 
 def _not_ok(counts: Counter) -> str:

@@ -29,6 +29,9 @@ def run_launch_task(launch_id: str, scenario, keep_timeseries: bool) -> dict:
         ``worker`` ("host:pid"), ``finished_at`` (Unix time) and ``timeseries`` (Parquet
         bytes of the sampled columns when asked and ok, else None).
     """
+    import warnings
+
+    from drake_launch.diagram.inputs import SeaStateWarning
     from drake_launch.errors import DrakeLaunchError, SimulationDiverged
     from drake_launch.sim.run import run_launch
 
@@ -36,7 +39,10 @@ def run_launch_task(launch_id: str, scenario, keep_timeseries: bool) -> dict:
     summary = ts = None
     status, reason = "ok", ""
     try:
-        result = run_launch(scenario)
+        with warnings.catch_warnings():
+            # The driver warned of the steep seas once for the sweep (`run._warn_steep_seas`).
+            warnings.simplefilter("ignore", SeaStateWarning)
+            result = run_launch(scenario)
         summary = result.summary
         if keep_timeseries:
             from drake_launch.sweep.table import timeseries_bytes

@@ -26,6 +26,7 @@ import numpy as np
 
 from drake_launch.errors import ScenarioError
 from drake_launch.scenario.tables import check_range, read_numeric_table, require_columns
+from drake_launch.waves.field import wave_number
 
 
 def _fine_spectrum(kind: str, hs: float, tp: float, gamma: float):
@@ -191,6 +192,27 @@ def record_components(path, direction_deg: float, max_components: int, key="wave
     # ζ(0, t) = Σ a cos(ω (t − t0) + arg Z) = Σ a cos(−ω t + φ) with φ = −(arg Z − ω t0)
     phase = -(np.angle(Z[keep]) - w * t[0])
     return amp[keep], w, phase, np.full(keep.size, math.radians(direction_deg))
+
+
+#: Miche's breaking limit of a regular wave, H/λ = MICHE tanh(k d) (Miche 1944; 1/7 in deep
+#: water, Stokes' limiting wave): no wave can be steeper.
+MICHE = 0.142
+
+#: Significant steepness Hs/λp above which a sea is steeper than the steepest observed
+#: (severe seas lie near 1/16 to 1/20, API RP 2MET): a warning, not a refusal.
+SEA_STEEPNESS_WARN = 1.0 / 15.0
+
+
+def breaking_height(period: float, depth: float, g: float) -> float:
+    """Miche's highest regular wave [m] of ``period`` [s] in water ``depth`` [m] (inf: deep):
+    H = MICHE λ tanh(k d), k from the dispersion relation (`field.wave_number`)."""
+    k = float(wave_number(np.array([2 * math.pi / period]), depth, g)[0])
+    return MICHE * (2 * math.pi / k) * (math.tanh(k * depth) if math.isfinite(depth) else 1.0)
+
+
+def significant_steepness(hs: float, tp: float, g: float) -> float:
+    """Hs / λp, λp = g Tp² / (2π) the deep-water length of the peak period."""
+    return hs / (g * tp * tp / (2 * math.pi))
 
 
 def regular_components(height, period, phase_shift, direction_deg):

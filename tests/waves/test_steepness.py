@@ -1,0 +1,98 @@
+"""Seas no wave model should be given: a regular wave steeper than breaking is refused,
+a sea state steeper than observed seas and a sea beyond a hull's BEM frequencies are
+warned of (`diagram.inputs.check_sea_steepness`, `hydro.diffraction`)."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from drake_launch.diagram.inputs import SeaStateWarning, check_sea_steepness
+from drake_launch.errors import ScenarioError
+from drake_launch.waves import sea_states
+from tests.conftest import make_scenario
+
+G = 9.81
+
+
+def test_breaking_height_is_michell_s_limit_in_deep_water_and_miche_s_in_shallow():
+    """Deep water: H = 0.142 λ with λ = g T² / (2π) (no dispersion solve needed). Depth d:
+    H = 0.142 λ tanh(k d), λ and k checked against ω² = g k tanh(k d) by hand here; in very
+    shallow water it tends to 0.142 · 2π d = 0.89 d (the solitary-wave limit's order)."""
+    T = 6.0
+    assert sea_states.breaking_height(T, math.inf, G) == pytest.approx(
+        0.142 * G * T**2 / (2 * math.pi), rel=1e-12)
+    d = 10.0
+    assert sea_states.breaking_height(T, d, G) == pytest.approx(_miche(T, d), rel=1e-9)
+    assert sea_states.breaking_height(60.0, 0.5, G) == pytest.approx(0.142 * 2 * math.pi * 0.5,
+                                                                     rel=2e-3)
+
+
+def _miche(T, d):
+    """0.142 λ tanh(k d) with k from ω² = g k tanh(k d) solved here by scipy's brentq."""
+    from scipy.optimize import brentq
+
+    w = 2 * math.pi / T
+    k = brentq(lambda k: G * k * math.tanh(k * d) - w * w, 1e-6, 10.0, xtol=1e-15)
+    return 0.142 * 2 * math.pi / k * math.tanh(k * d)
+
+
+def _regular(H, T, *extra):
+    return make_scenario("effects.waves=true", "waves.sea=regular", f"waves.regular.height={H}",
+                         f"waves.regular.period={T}", *extra)
+
+
+def test_a_regular_wave_steeper_than_breaking_is_refused_naming_the_key_and_the_limit():
+    T = 4.0
+    H_max = 0.142 * G * T**2 / (2 * math.pi)  # 3.545 m
+    check_sea_steepness(_regular(0.99 * H_max, T), "s.yaml")
+    with pytest.raises(ScenarioError) as e:
+        check_sea_steepness(_regular(1.01 * H_max, T), "s.yaml")
+    msg = str(e.value)
+    assert msg.startswith("s.yaml: key 'waves.regular.height'") and f"{H_max:.3g} m" in msg
+    # Finite depth lowers the limit (3 m of water: 2.04 m, not 3.55 m).
+    H3 = _miche(T, 3.0)
+    assert H3 < 0.6 * H_max
+    check_sea_steepness(_regular(0.99 * H3, T, "environment.water_depth=3.0"))
+    with pytest.raises(ScenarioError, match=f"at most {H3:.3g} m"):
+        check_sea_steepness(_regular(1.01 * H3, T, "environment.water_depth=3.0"))
+
+
+def test_a_sea_steeper_than_observed_seas_is_warned_of_not_refused():
+    """Hs/λp above 1/15 (severe seas lie near 1/16 to 1/20): Hs 6 m at Tp 6 s is 1/9.4;
+    the shipped rough head seas (Hs 3 m, Tp 8 s) are 1/33."""
+    def spectrum(hs, tp):
+        return make_scenario("effects.waves=true", "waves.sea=spectrum",
+                             f"waves.spectrum.hs={hs}", f"waves.spectrum.tp={tp}")
+
+    with pytest.warns(SeaStateWarning, match=r"Hs/lambda_p = 1/9\.37"):
+        check_sea_steepness(spectrum(6.0, 6.0))
+    lam = G * 8.0**2 / (2 * math.pi)
+    assert 3.0 / lam == pytest.approx(1 / 33.4, rel=1e-2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SeaStateWarning)
+        check_sea_steepness(spectrum(3.0, 8.0))
+        # just below the threshold: no warning
+        check_sea_steepness(spectrum(0.99 * G * 8.0**2 / (2 * math.pi) / 15, 8.0))
+
+
+def test_a_sea_beyond_a_hull_s_bem_frequencies_is_warned_of():
+    """More than 1 % of the variance above the BEM data's last frequency (where the
+    diffraction force is held at its last value) is said; a sea within the range is not."""
+    from drake_launch.hydro.diffraction import BemRangeWarning, warn_beyond_bem_frequencies
+    from drake_launch.waves.field import WaveField
+
+    class Hull:
+        name = "module"
+        omega = np.linspace(0.1, 5.0, 50)
+
+    within = WaveField(np.array([1.0, 0.5]), np.array([1.0, 4.0]), np.zeros(2), np.zeros(2))
+    beyond = WaveField(np.array([1.0, 0.2]), np.array([1.0, 6.0]), np.zeros(2), np.zeros(2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", BemRangeWarning)
+        warn_beyond_bem_frequencies(Hull, within)
+    with pytest.warns(BemRangeWarning, match=r"module hull: 4% of the sea's variance .* 5 rad/s"):
+        warn_beyond_bem_frequencies(Hull, beyond)
