@@ -341,6 +341,7 @@ class AddedMass(LeafSystem):
         self._X = np.zeros((nh, 3, 4))
         self._bias = np.zeros((nh, 6))
         self._no_wrench = np.zeros((0, 6))
+        self._no_rows = np.zeros(0, np.int64)
         self._no_vdot = np.zeros(6)
         names = [h.name for h in self.hulls]
         self.records = ()
@@ -450,14 +451,16 @@ class AddedMass(LeafSystem):
                 # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
                 p_cm = X[:, :3].copy() @ h.p_BoBcm_B + X[:, 3]
                 bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
-        wrenches = self._no_wrench if wrenches is None else wrenches
+        rows = self._moving_rows
+        if wrenches is None:
+            wrenches, rows = self._no_wrench, self._no_rows
         if self.prescribed is None:
             s0, vdot_s = -1, self._no_vdot
         else:
             ps, vdot_s = self.prescribed_acceleration(t, ctx)
             s0 = ps.start
         return AddedMassSolution(*_solve_kernel(
-            M, tau_rigid, tau_plant, v, J_all, wrenches, self._moving_rows, self._moving_slots,
+            M, tau_rigid, tau_plant, v, J_all, wrenches, rows, self._moving_slots,
             self._hull_slots, X_all, areas, np.asarray(centroids, float), self._area_index,
             self._S0, self._p_cm, bias, self._A_C, self.kirchhoff, s0,
             np.asarray(vdot_s, float)))

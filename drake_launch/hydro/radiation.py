@@ -999,10 +999,11 @@ def cached_fit(coeffs, tol: float = 0.05, max_order: int = 16) -> RadiationFit:
     (`drake_launch.cache`, folder `radiation`) under the coefficients' key and the fit's
     parameters: a fit takes seconds, a launch needs it at every build.
 
-    An entry that misses ``tol`` up to ``max_order`` keeps its best fit (``within_tol`` is
-    then false, and the caller says so): both bounds are the user's, and the fit is still
-    stable and passive, so the memory force cannot add energy. A fit that is not both is
-    refused (DrakeLaunchError)."""
+    An entry that misses ``tol`` up to ``max_order`` keeps the fit the search ends with (the
+    best order tried; after a passivity correction, the one at ``max_order``;
+    ``within_tol`` is then false, and the caller says so): both bounds are the user's, and
+    the fit is still stable and passive, so the memory force cannot add energy. A fit that
+    is not both is refused (DrakeLaunchError)."""
     import hashlib
     import pickle
 
@@ -1034,8 +1035,9 @@ def cached_fit(coeffs, tol: float = 0.05, max_order: int = 16) -> RadiationFit:
     return fit
 
 
-#: Bump when the fit's algorithm changes, so that cached fits are not reused.
-FIT_VERSION = 1
+#: Bump when the fit's algorithm changes, so that cached fits are not reused. 2: fits that
+#: miss the tolerance are kept (an older checkout sharing the cache must not load them).
+FIT_VERSION = 2
 
 
 #: Scale of the memory's states in the Diagram, x' = c x. Drake's error control weighs

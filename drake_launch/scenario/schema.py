@@ -245,7 +245,7 @@ class HydrodynamicsConfig:
         0.05, 1e-4, 0.5, "radiation memory: each kept entry of K(i omega) = B + i omega "
         "(A - A_inf) fitted within this L2 relative error over the BEM frequencies; its "
         "state-space order is the smallest that does (hydro/radiation.py); an entry that "
-        "cannot up to radiation_max_order keeps its best fit, stable and passive, with a "
+        "cannot up to radiation_max_order keeps the fit it ends with, stable and passive, with a "
         "warning", lo_open=True)
     radiation_max_order: int = P(16, 1, 40, "largest state-space order of one entry")
     radiation_wetting: str = P(

@@ -30,7 +30,7 @@ def _point(s, station, hinge_height, volume, sea_level):
     try:
         r = ramp_stability(s, station, hinge_height, sea_level, volume)
     except Exception as exc:  # a point that cannot be built is reported, not fatal
-        return dict(asked, converged=False, error=str(exc))
+        return dict(asked, converged=False, error=str(exc) or type(exc).__name__)
     # The map's axes are the values asked for (not values recomputed from them).
     return {**{k: r[k] for k in FIELDS}, **asked}
 
@@ -108,14 +108,19 @@ def bem_solves_needed(s, hinge_heights, stations, volumes, sea_level=0.0) -> int
         return None
     # The module's state does not depend on the ramp's: one station with a module stands
     # for all.
-    with_module = next((st for st in stations if st is not None), None)
+    with_module = any(st is not None for st in stations)
     keys = set()
-    for h, v in pairs:
-        for st in {None, with_module}:
+    for k, (h, v) in enumerate(pairs):
+        # The module's state: once (the first pair), from a point with it on the ramp.
+        st = next(x for x in stations if x is not None) if with_module and k == 0 else None
+        try:
             sc = stability_scenario(s, st, h, sea_level, v)
-            for name, req in bem.scenario_bem_requests(sc, make_layout(sc)).items():
-                if name in hulls and bem.find_stored(req) is None:
-                    keys.add(req.key)
+            reqs = bem.scenario_bem_requests(sc, make_layout(sc))
+        except Exception:  # noqa: S112 - that point fails in the map and says why there
+            continue
+        for name, req in reqs.items():
+            if name in hulls and bem.find_stored(req) is None:
+                keys.add(req.key)
     return len(keys)
 
 
@@ -136,7 +141,7 @@ def _ok(row) -> bool:
 def failed(row) -> bool:
     """A point whose study raised (its ``error`` says why), as opposed to one that has no
     equilibrium."""
-    return bool(row.get("error"))
+    return "error" in row
 
 
 def map_summary(rows: list[dict]) -> str:

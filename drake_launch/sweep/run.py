@@ -227,7 +227,10 @@ def _warn_steep_seas(jobs) -> None:
     for launch, scenario in jobs:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", SeaStateWarning)
-            check_sea_steepness(scenario)
+            try:
+                check_sea_steepness(scenario)
+            except ScenarioError:  # a wave that cannot exist: the launch's own "bad input"
+                continue           # row, from the same check in the worker
         if any(issubclass(w.category, SeaStateWarning) for w in caught):
             steep.append((launch.launch_id, scenario.waves.spectrum))
     if steep:

@@ -19,6 +19,23 @@ def worker_name() -> str:
     return f"{socket.gethostname()}:{os.getpid()}"
 
 
+_QUIET = []
+
+
+def _quiet_sea_warnings() -> None:
+    """Leave the steep-sea warning out of this worker's launches: the driver gives it once
+    for the sweep (`run._warn_steep_seas`). Installed once per process: changing the
+    filters again would make every other warning (a radiation fit, a BEM range) show
+    again at every launch."""
+    if not _QUIET:
+        import warnings
+
+        from drake_launch.diagram.inputs import SeaStateWarning
+
+        warnings.filterwarnings("ignore", category=SeaStateWarning)
+        _QUIET.append(True)
+
+
 def run_launch_task(launch_id: str, scenario, keep_timeseries: bool) -> dict:
     """Run one launch.
 
@@ -29,20 +46,15 @@ def run_launch_task(launch_id: str, scenario, keep_timeseries: bool) -> dict:
         ``worker`` ("host:pid"), ``finished_at`` (Unix time) and ``timeseries`` (Parquet
         bytes of the sampled columns when asked and ok, else None).
     """
-    import warnings
-
-    from drake_launch.diagram.inputs import SeaStateWarning
     from drake_launch.errors import DrakeLaunchError, SimulationDiverged
     from drake_launch.sim.run import run_launch
 
     t0, c0 = time.perf_counter(), time.thread_time()
     summary = ts = None
     status, reason = "ok", ""
+    _quiet_sea_warnings()
     try:
-        with warnings.catch_warnings():
-            # The driver warned of the steep seas once for the sweep (`run._warn_steep_seas`).
-            warnings.simplefilter("ignore", SeaStateWarning)
-            result = run_launch(scenario)
+        result = run_launch(scenario)
         summary = result.summary
         if keep_timeseries:
             from drake_launch.sweep.table import timeseries_bytes

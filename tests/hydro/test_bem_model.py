@@ -301,16 +301,16 @@ def test_heave_rao_in_regular_head_waves_against_capytaine(omega):
 def test_a_fit_that_misses_its_tolerance_is_used_with_a_warning():
     """A valid scenario must run: when an entry misses `hydrodynamics.radiation_tolerance`
     up to `radiation_max_order` (the pontoon at a hinge 6 m above the water has its
-    roll-yaw entry at 6.4 % at order 16), the best fit is kept, stable and passive, and the
-    build warns once per such hull, naming the hull, the entries and both keys. Here the
-    module's entries at order 2 at most."""
+    roll-yaw entry at 6.4 % at order 16), the fit the search ends with is kept, stable and
+    passive, and the build warns once per such hull, naming the hull, the entries and both
+    keys. Here the module's entries at order 2 at most."""
     from drake_launch.hydro.radiation import RadiationFitWarning
 
     s = make_scenario(*BEM, "hydrodynamics.radiation_max_order=2")
     with pytest.warns(RadiationFitWarning) as caught:
         ld = make_launch_diagram(s)
     text = [str(w.message) for w in caught if w.category is RadiationFitWarning]
-    assert any(t.startswith("radiation fit of the module hull: ") for t in text)
+    assert sum(t.startswith("radiation fit of the module hull: ") for t in text) == 1
     assert all("hydrodynamics.radiation_tolerance" in t
                and "hydrodynamics.radiation_max_order" in t for t in text)
     fits = {h.name: h.fit for h in ld.systems["radiation"].hulls}

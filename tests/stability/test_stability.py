@@ -187,6 +187,8 @@ def test_pontoon_radiation_damps_the_ramp_pitch_as_the_linearisation_says():
 def test_a_failed_map_point_is_counted_and_marked_apart_from_no_equilibrium():
     """A point whose study raised (its `error` filled) is reported as failed in the
     command's summary line and drawn with its own marker, not as 'no equilibrium'."""
+    import warnings
+
     from drake_launch.stability.maps import failed, map_pngs, map_summary
 
     base = dict(module_station=None, pontoon_volume=52.26, equilibrium_angle_deg=20.0,
@@ -199,7 +201,9 @@ def test_a_failed_map_point_is_counted_and_marked_apart_from_no_equilibrium():
     assert map_summary(rows) == ("4 points, 1 unstable, 1 failed (see the error column of "
                                  "stability_map.csv)")
     assert map_summary(rows[1:]) == "3 points, 1 unstable"
-    png = map_pngs(rows, "test")["stability_map_ramp_alone.png"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # e.g. Matplotlib ignoring a marker's edge colour
+        png = map_pngs(rows, "test")["stability_map_ramp_alone.png"]
     assert png.startswith(b"\x89PNG")
 
 

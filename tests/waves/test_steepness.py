@@ -70,6 +70,8 @@ def test_a_sea_steeper_than_observed_seas_is_warned_of_not_refused():
 
     with pytest.warns(SeaStateWarning, match=r"Hs/lambda_p = 1/9\.37"):
         check_sea_steepness(spectrum(6.0, 6.0))
+    with pytest.warns(SeaStateWarning):  # just above the threshold
+        check_sea_steepness(spectrum(1.01 * G * 8.0**2 / (2 * math.pi) / 15, 8.0))
     lam = G * 8.0**2 / (2 * math.pi)
     assert 3.0 / lam == pytest.approx(1 / 33.4, rel=1e-2)
     with warnings.catch_warnings():
@@ -96,3 +98,30 @@ def test_a_sea_beyond_a_hull_s_bem_frequencies_is_warned_of():
         warn_beyond_bem_frequencies(Hull, within)
     with pytest.warns(BemRangeWarning, match=r"module hull: 4% of the sea's variance .* 5 rad/s"):
         warn_beyond_bem_frequencies(Hull, beyond)
+
+
+def test_a_bem_launch_in_short_waves_warns_that_they_lie_beyond_its_data():
+    """The Diagram's diffraction says so for each BEM hull: a 1 s regular wave (6.3 rad/s)
+    lies above the shipped data's 5 rad/s."""
+    from drake_launch.diagram.launch_diagram import make_launch_diagram
+    from drake_launch.hydro.diffraction import BemRangeWarning
+
+    s = make_scenario("module.hydrodynamic_model=bem", "pontoon.hydrodynamic_model=bem",
+                      "effects.waves=true", "waves.sea=regular", "waves.regular.height=0.05",
+                      "waves.regular.period=1.0")
+    with pytest.warns(BemRangeWarning) as caught:
+        make_launch_diagram(s)
+    hulls = sorted(str(w.message).split(" hull")[0] for w in caught
+                   if w.category is BemRangeWarning)
+    assert hulls == ["diffraction of the module", "diffraction of the pontoon"]
+
+
+def test_a_sweep_driver_leaves_a_breaking_wave_to_the_launch_s_own_row():
+    """The once-per-sweep steepness warning must not stop the sweep at a launch whose wave
+    cannot exist: the worker's check makes that launch's 'bad input' row."""
+    from drake_launch.sweep.run import _warn_steep_seas
+
+    class Launch:
+        launch_id = "x"
+
+    _warn_steep_seas([(Launch, _regular(0.5, 0.6))])  # raises nothing
