@@ -65,18 +65,26 @@ def check_sea_steepness(s: Scenario, source: str = "") -> None:
                                 f"steeper than a wave can be: Miche's breaking limit "
                                 f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
                                 f"{h_max:.3g} m")
-    if s.waves.sea == "spectrum" and s.waves.spectrum.hs > 0.0:
+    steep = steep_spectrum(s)
+    if steep is not None:
         sp = s.waves.spectrum
-        steep = sea_states.significant_steepness(sp.hs, sp.tp, env.gravity)
-        if steep > sea_states.SEA_STEEPNESS_WARN:
-            # One message for every caller (the CLI, the build, the run check the same
-            # scenario): shown once.
-            warnings.warn(SeaStateWarning(
-                f"waves.spectrum: Hs = {sp.hs:g} m at "
-                f"Tp = {sp.tp:g} s has Hs/lambda_p = 1/{1 / steep:.3g}, steeper than observed "
-                f"seas (1/{1 / sea_states.SEA_STEEPNESS_WARN:.3g}; severe seas lie near 1/16 "
-                "to 1/20): such a sea breaks, and linear waves do not describe it"),
-                stacklevel=2)
+        # One message for every caller (the CLI, the build, the run check the same
+        # scenario): shown once.
+        warnings.warn(SeaStateWarning(
+            f"waves.spectrum: Hs = {sp.hs:g} m at Tp = {sp.tp:g} s has Hs/lambda_p = "
+            f"1/{1 / steep:.3g}, steeper than observed seas "
+            f"(1/{1 / sea_states.SEA_STEEPNESS_WARN:.3g}; severe seas lie near 1/16 to 1/20): "
+            "such a sea breaks, and linear waves do not describe it"), stacklevel=2)
+
+
+def steep_spectrum(s: Scenario) -> float | None:
+    """Hs/λp of the scenario's wave spectrum when it is steeper than observed seas
+    (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves or a spectrum)."""
+    if not (s.effects.waves and s.waves.sea == "spectrum" and s.waves.spectrum.hs > 0.0):
+        return None
+    sp = s.waves.spectrum
+    steep = sea_states.significant_steepness(sp.hs, sp.tp, s.environment.gravity)
+    return steep if steep > sea_states.SEA_STEEPNESS_WARN else None
 
 
 class SeaStateWarning(UserWarning):

@@ -337,7 +337,6 @@ class AddedMass(LeafSystem):
         self._hull_frames = [self._frame(h.body_index) for h in self.hulls]
         self._area_index = np.array([h.area_index for h in self.hulls], np.int64)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
-        self._hull_areas = [(h, int(h.area_index)) for h in self.hulls]
         self._X = np.zeros((nh, 3, 4))
         self._bias = np.zeros((nh, 6))
         self._no_wrench = np.zeros((0, 6))
@@ -440,8 +439,8 @@ class AddedMass(LeafSystem):
         areas = np.asarray(areas, float)
         X_all, bias = self._X, self._bias
         water = waves is not None and not waves.is_still
-        for k, (h, i) in enumerate(self._hull_areas):
-            if areas[i] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
+        for k, h in enumerate(self.hulls):
+            if areas[h.area_index] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
                 continue
             X = X_all[k] = plant.EvalBodyPoseInWorld(ctx, self._hull_bodies[k]).GetAsMatrix34()
             bias[k] = plant.CalcBiasSpatialAcceleration(

@@ -97,22 +97,22 @@ def bem_solves_needed(s, hinge_heights, stations, volumes, sea_level=0.0) -> int
     is on the `bem` model; None when there are more than MAX_BEM_CHECKS distinct (hinge
     height, pontoon volume) pairs to look at."""
     from drake_launch.hydro import bem
+    from drake_launch.hydro.bem_model import BEM_HULLS, hydrodynamic_model
     from drake_launch.model.layout import make_layout
     from drake_launch.stability.equilibrium import stability_scenario
 
-    hulls = [h for h in ("module", "pontoon") if getattr(s, h).hydrodynamic_model == "bem"]
+    hulls = [h for h in BEM_HULLS if hydrodynamic_model(s, h) == "bem"]
     if not hulls:
         return 0
     pairs = [(h, v) for h in hinge_heights for v in volumes]
     if len(pairs) > MAX_BEM_CHECKS:
         return None
-    # The module's state does not depend on the ramp's: one station with a module stands
-    # for all.
-    with_module = any(st is not None for st in stations)
+    # The module's state does not depend on the ramp's: it is looked at once, with the
+    # first pair, from a station that has the module on the ramp (if any does).
+    module_station = next((st for st in stations if st is not None), None)
     keys = set()
     for k, (h, v) in enumerate(pairs):
-        # The module's state: once (the first pair), from a point with it on the ramp.
-        st = next(x for x in stations if x is not None) if with_module and k == 0 else None
+        st = module_station if k == 0 else None
         try:
             sc = stability_scenario(s, st, h, sea_level, v)
             reqs = bem.scenario_bem_requests(sc, make_layout(sc))

@@ -218,28 +218,21 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
 
 def _warn_steep_seas(jobs) -> None:
     """One warning for all the launches whose sea is steeper than observed seas
-    (`diagram.inputs.check_sea_steepness`); the workers leave it out of their launches."""
+    (`diagram.inputs.steep_spectrum`); the workers leave it out of their launches."""
     import warnings
 
-    from drake_launch.diagram.inputs import SeaStateWarning, check_sea_steepness
+    from drake_launch.diagram.inputs import SeaStateWarning, steep_spectrum
+    from drake_launch.waves.sea_states import SEA_STEEPNESS_WARN
 
-    steep = []
-    for launch, scenario in jobs:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", SeaStateWarning)
-            try:
-                check_sea_steepness(scenario)
-            except ScenarioError:  # a wave that cannot exist: the launch's own "bad input"
-                continue           # row, from the same check in the worker
-        if any(issubclass(w.category, SeaStateWarning) for w in caught):
-            steep.append((launch.launch_id, scenario.waves.spectrum))
+    steep = [(launch.launch_id, scenario.waves.spectrum) for launch, scenario in jobs
+             if steep_spectrum(scenario) is not None]
     if steep:
         first, sp = steep[0]
         warnings.warn(SeaStateWarning(
             f"{len(steep)} of {len(jobs)} launches have a sea steeper than observed seas "
-            f"(Hs/lambda_p above 1/15, e.g. launch {first}: Hs {sp.hs:g} m, Tp {sp.tp:g} s); "
-            "they run, but such seas break and linear waves do not describe them"),
-            stacklevel=2)
+            f"(Hs/lambda_p above 1/{1 / SEA_STEEPNESS_WARN:.3g}, e.g. launch {first}: Hs "
+            f"{sp.hs:g} m, Tp {sp.tp:g} s); they run, but such seas break and linear waves "
+            "do not describe them"), stacklevel=2)
 
 
 def _not_ok(counts: Counter) -> str:

@@ -10,6 +10,7 @@ too many workers into a "failed" row.)
 
 from __future__ import annotations
 
+import functools
 import os
 import socket
 import time
@@ -19,21 +20,17 @@ def worker_name() -> str:
     return f"{socket.gethostname()}:{os.getpid()}"
 
 
-_QUIET = []
-
-
+@functools.cache
 def _quiet_sea_warnings() -> None:
     """Leave the steep-sea warning out of this worker's launches: the driver gives it once
-    for the sweep (`run._warn_steep_seas`). Installed once per process: changing the
-    filters again would make every other warning (a radiation fit, a BEM range) show
-    again at every launch."""
-    if not _QUIET:
-        import warnings
+    for the sweep (`run._warn_steep_seas`). Installed once per process (`functools.cache`):
+    changing the filters again would make every other warning (a radiation fit, a BEM
+    range) show again at every launch."""
+    import warnings
 
-        from drake_launch.diagram.inputs import SeaStateWarning
+    from drake_launch.diagram.inputs import SeaStateWarning
 
-        warnings.filterwarnings("ignore", category=SeaStateWarning)
-        _QUIET.append(True)
+    warnings.filterwarnings("ignore", category=SeaStateWarning)
 
 
 def run_launch_task(launch_id: str, scenario, keep_timeseries: bool) -> dict:
