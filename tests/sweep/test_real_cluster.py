@@ -81,6 +81,21 @@ def cluster(tmp_path):
                     p.wait()
 
 
+def part_pids(out: Path) -> set[str]:
+    """The process ids of the workers that ran the launches finished so far."""
+    import pyarrow.parquet as pq
+
+    pids = set()
+    for p in parts(out):
+        try:
+            worker = pq.read_table(p, columns=["worker"]).column("worker")[0].as_py()
+        except (OSError, ValueError):  # a part being written as we look
+            continue
+        if worker:  # null for a launch refused before it ran
+            pids.add(worker.split(":")[1])
+    return pids
+
+
 def test_sweep_on_a_real_cluster_survives_a_killed_worker(tmp_path, cluster):
     address, workers = cluster
     path = write_sweep(tmp_path, BODY)
@@ -89,7 +104,12 @@ def test_sweep_on_a_real_cluster_survives_a_killed_worker(tmp_path, cluster):
     t0 = time.perf_counter()
     proc = start_cli("sweep", path, "--scheduler", address, "--out", out, "--no-progress")
     try:
-        wait_for(lambda: len(parts(out)) >= 4, 120, "4 finished launches", proc=proc)
+        # Both workers must have finished a launch before the kill: on a cold checkout one
+        # worker can be slow at its first launch (Numba's cache is being written) while the
+        # other finishes several, and a kill before the first would test no lost work.
+        w1 = str(workers["w1"].pid)
+        wait_for(lambda: len(parts(out)) >= 4 and w1 in part_pids(out), 120,
+                 "4 finished launches, one of them by w1", proc=proc)
         n_at_kill = len(parts(out))
         t_kill = time.time()
         os.killpg(workers["w1"].pid, signal.SIGKILL)
