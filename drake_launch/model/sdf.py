@@ -16,6 +16,7 @@ import hashlib
 import math
 import os
 import shutil
+import stat
 import tempfile
 import time
 from pathlib import Path
@@ -212,12 +213,28 @@ KEEP = 16
 GRACE_S = 5.0
 
 
+def _mtime(p: Path) -> float | None:
+    """``p``'s modification time, or None when it is not a folder (or is gone)."""
+    try:
+        st = p.stat()
+    except FileNotFoundError:
+        return None
+    return st.st_mtime if stat.S_ISDIR(st.st_mode) else None
+
+
 def _prune(root: Path, keep: int = KEEP) -> None:
-    entries = [p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")]
-    entries.sort(key=lambda p: p.stat().st_mtime, reverse=True)
+    """Remove all but the ``keep`` most recently used renderings of ``root``, sparing any
+    used within `GRACE_S`. Other processes (a sweep's workers) prune the same folder at
+    the same time: an entry that vanishes between the listing and a look at it is
+    skipped, and its time is read again just before it is removed (it may just have been
+    handed out)."""
+    stamped = [(t, p) for p in root.iterdir() if not p.name.startswith(".")
+               if (t := _mtime(p)) is not None]
+    stamped.sort(reverse=True)
     now = time.time()
-    for p in entries[keep:]:
-        if now - p.stat().st_mtime > GRACE_S:
+    for _, p in stamped[keep:]:
+        t = _mtime(p)
+        if t is not None and now - t > GRACE_S:
             shutil.rmtree(p, ignore_errors=True)
 
 
@@ -235,8 +252,11 @@ def model_directory(s: Scenario, layout: Layout) -> Path:
     root = cache_dir("models")
     target = root / digest.hexdigest()[:20]
     if (target / MODEL_FILE).is_file():
-        os.utime(target)  # most recently used
-        return target
+        try:
+            os.utime(target)  # most recently used
+            return target
+        except FileNotFoundError:  # pruned by another process just now: render it again
+            pass
     tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=root))
     try:
         _write_files(tmp, files)

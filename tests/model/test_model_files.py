@@ -4,6 +4,10 @@ through its package.xml, and the plant has the bodies, hinge and limits the pape
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import time
+from pathlib import Path
 
 import pytest
 from pydrake.multibody.parsing import Parser
@@ -87,3 +91,55 @@ def test_one_rendering_per_distinct_model_reused_and_pruned(tmp_path, monkeypatc
     assert len(folders) == sdf.KEEP  # the KEEP most recent; no temporary leftovers
     # A default-geometry scenario still loads models/ itself, writing nothing.
     assert make_launch_diagram(make_scenario()).model_path.parent == sdf.models_dir()
+
+
+def test_prune_skips_a_rendering_another_process_removes_meanwhile(tmp_path, monkeypatch):
+    """Two sweep workers prune the same cache at once: a rendering the other one removes
+    between our listing and our look at it is skipped, not a FileNotFoundError that fails
+    the launch."""
+    root = tmp_path / "models"
+    old = time.time() - 3600.0
+    folders = []
+    for k in range(sdf.KEEP + 3):
+        d = root / f"r{k:02d}"
+        d.mkdir(parents=True)
+        os.utime(d, (old + k, old + k))  # r00 the oldest
+        folders.append(d)
+    victim = folders[0]
+    looks = {"n": 0}
+    real_stat = Path.stat
+
+    def stat(self, **kw):
+        if self == victim:
+            looks["n"] += 1
+            if looks["n"] >= 2:  # the other worker removes it after our first look
+                shutil.rmtree(victim, ignore_errors=True)
+        return real_stat(self, **kw)
+
+    monkeypatch.setattr(Path, "stat", stat)
+    sdf._prune(root)
+    monkeypatch.undo()
+    assert looks["n"] >= 2  # the race was exercised
+    assert sorted(p.name for p in root.iterdir()) == [p.name for p in folders[3:]]
+
+
+def test_a_rendering_pruned_as_it_is_reused_is_rendered_again(tmp_path, monkeypatch):
+    """Another process may prune a cached rendering between our finding it and our marking
+    it used: it is then written again, and the folder returned holds the model."""
+    monkeypatch.setenv("DRAKE_LAUNCH_CACHE", str(tmp_path))
+    s = make_scenario("ship.hinge_height=6.5")
+    target = sdf.model_directory(s, make_layout(s))
+    real_utime = os.utime
+    calls = []
+
+    def utime(path, *a, **kw):
+        calls.append(path)
+        if len(calls) == 1:
+            shutil.rmtree(path)
+        return real_utime(path, *a, **kw)
+
+    monkeypatch.setattr(sdf.os, "utime", utime)
+    again = sdf.model_directory(s, make_layout(s))
+    monkeypatch.undo()
+    assert calls == [target] and again == target
+    assert sdf.model_is_current(again, s, make_layout(s))
