@@ -17,8 +17,10 @@ from pathlib import Path
 
 import pytest
 
+from drake_launch.scenario.load import load_scenario
 from drake_launch.sweep import load_sweep, read_results
-from tests.conftest import REPO
+from drake_launch.sweep.worker import run_launch_task
+from tests.conftest import REPO, SCENARIO1
 from tests.sweep.conftest import env, parts, start_cli, wait_for, write_sweep
 
 BODY = """\
@@ -68,6 +70,14 @@ def cluster(tmp_path):
 
         with Client(address, timeout="30s") as c:
             c.wait_for_workers(2, timeout=60)
+            # One short launch on each worker first, so that neither is still importing
+            # Drake or loading (or, on a cold cache, compiling) kernels when the sweep
+            # starts: else one worker can finish nearly the whole sweep during the other's
+            # first launch, and the kill would come after the end.
+            warm = load_scenario(SCENARIO1, ["simulation.duration=0.05"])
+            runs = [c.submit(run_launch_task, f"warm-{a}", warm, False, workers=[a],
+                             pure=False) for a in c.scheduler_info()["workers"]]
+            assert [r["status"] for r in c.gather(runs)] == ["ok", "ok"]
         yield address, workers
     finally:
         # Workers first: a worker whose scheduler is gone waits for it before closing.

@@ -57,8 +57,15 @@ def _interrupt(path, out, sig, at_least, *extra):
     return proc.returncode, err, children
 
 
+def _gone(p: psutil.Process) -> bool:
+    try:
+        return not p.is_running() or p.status() == psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:  # reaped between the two looks
+        return True
+
+
 def _all_gone(procs) -> bool:
-    return not any(p.is_running() and p.status() != psutil.STATUS_ZOMBIE for p in procs)
+    return all(_gone(p) for p in procs)
 
 
 def test_interrupted_sweep_resumes_without_loss_or_duplicates(tmp_path, capsys, local_client):
