@@ -536,11 +536,16 @@ def _cmd_run(args) -> int:
         raise
     s = result.summary
     ratio = s["simulated_to_wall_time_ratio"]
-    left = s["last_ramp_contact_end_time"]
-    left = f"{left:.2f} s" if left is not None else "not within the run"
+    if scenario.module.present:
+        left = s["last_ramp_contact_end_time"]
+        left = f"{left:.2f} s" if left is not None else "not within the run"
+        what = (f"last ramp contact ends: {left}; "
+                f"peak |a| = {s['peak_acceleration']['magnitude']['value_g']:.2f} g")
+    else:
+        what = (f"no module (module.present = false); "
+                f"peak ramp angle = {s['peak_ramp_angle']['value_deg']:.2f} deg")
     print(f"{scenario.name}: {s['duration']:.2f} s simulated in {s['wall_time_s']:.2f} s "
-          f"(x{ratio:.1f}; start-up {s['startup_time_s']:.1f} s); last ramp contact ends: {left}; "
-          f"peak |a| = {s['peak_acceleration']['magnitude']['value_g']:.2f} g")
+          f"(x{ratio:.1f}; start-up {s['startup_time_s']:.1f} s); {what}")
     for path in written.values():
         print(f"  wrote {path}")
     return 0

@@ -47,6 +47,21 @@ def test_run_writes_every_output(tmp_path):
         assert col in header
 
 
+def test_run_of_ramp_and_pontoon_alone(tmp_path):
+    """`module.present: false` (the ramp and pontoon alone) runs and says so: the ramp's
+    figures and columns, none of a module that is not there (no peaks of zeros)."""
+    p = run("run", SCENARIO1, "--set", "module.present=false", "--set",
+            "simulation.duration=1.0", "--out", tmp_path / "o", "--no-progress")
+    assert p.returncode == 0, p.stderr
+    assert "no module (module.present = false); peak ramp angle = 26.00 deg" in p.stdout
+    names = {f.name for f in (tmp_path / "o").iterdir()}
+    assert "fig6_outlines.png" in names and "fig7_accelerations.png" not in names
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert "peak_ramp_angle" in summary and "peak_acceleration" not in summary
+    header = (tmp_path / "o" / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert "ramp_angle_deg" in header and not [c for c in header if c.startswith("module_")]
+
+
 @pytest.mark.parametrize("args,expect", [
     (["--set", "ship.hinge_height=99"], "ship.hinge_height"),
     (["--set", "nonsense.key=1"], "unknown key"),

@@ -90,10 +90,12 @@ def kinematic_columns(model, wave_field, t, X, A):
         spec_M = np.einsum("nji,nj->ni", R, a_com + np.array([0.0, 0.0, g])) / g
 
     cols = {"time": t}
-    for names3, V3 in ((MODULE_POSITION, p_com), (MODULE_RPY_DEG, np.degrees(rpy)),
-                       (MODULE_VELOCITY, v_com), (MODULE_ANGULAR_VELOCITY, w),
-                       (MODULE_ACCELERATION, a_com), (MODULE_ANGULAR_ACCELERATION, alpha),
-                       (MODULE_SPECIFIC_FORCE_G, spec_M)):
+    # The module's columns only with a module (no columns of zeros for a body not there).
+    module_cols = ((MODULE_POSITION, p_com), (MODULE_RPY_DEG, np.degrees(rpy)),
+                   (MODULE_VELOCITY, v_com), (MODULE_ANGULAR_VELOCITY, w),
+                   (MODULE_ACCELERATION, a_com), (MODULE_ANGULAR_ACCELERATION, alpha),
+                   (MODULE_SPECIFIC_FORCE_G, spec_M))
+    for names3, V3 in module_cols if module is not None else ():
         for j, name in enumerate(names3):
             cols[name] = V3[:, j]
     cols[RAMP_ANGLE_DEG] = np.degrees(theta)
@@ -111,7 +113,7 @@ def kinematic_columns(model, wave_field, t, X, A):
                 u_cm[i] = wave_field.velocity(p_com[i][None, :], t[i])[0]
     cols[WAVE_ELEVATION_RAMP_END] = zeta_end
     v_rel = v_com - u_cm
-    for j, name in enumerate(MODULE_RELATIVE_VELOCITY):
+    for j, name in enumerate(MODULE_RELATIVE_VELOCITY if module is not None else ()):
         cols[name] = v_rel[:, j]
     extra = dict(poses=poses, a_com=a_com, alpha=alpha, spec_M=spec_M, v_com=v_com,
                  v_rel=v_rel, ramp_angle=theta,

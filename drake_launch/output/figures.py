@@ -3,8 +3,8 @@
 - fig. 6: outlines of the module and the ramp (with pontoon) in the x–z plane of W every
   `output.outline_interval` seconds, with the water line (the wave surface along the ramp's
   centre plane in waves).
-- fig. 7: module accelerations a_x, a_z [m/s²] and ε_y [rad/s²] against time.
-- fig. 8: module velocities v_x, v_z [m/s] and ω_y [rad/s] against time.
+- fig. 7 (with a module): module accelerations a_x, a_z [m/s²] and ε_y [rad/s²] against time.
+- fig. 8 (with a module): module velocities v_x, v_z [m/s] and ω_y [rad/s] against time.
 """
 
 from __future__ import annotations
@@ -131,6 +131,8 @@ def render_figures(result) -> dict[str, bytes]:
     ax.grid(alpha=0.3)
     fig.tight_layout()
     out["fig6_outlines.png"] = png_bytes(fig)
+    if "module_ax" not in c:  # no module (`module.present` false): no module figures
+        return out
 
     out["fig7_accelerations.png"] = _two_panels(
         t, [("a_x", c["module_ax"]), ("a_z", c["module_az"])], "acceleration [m/s²]",

@@ -103,9 +103,15 @@ def _uniform_samples(ld, recorder, steps_diag, T, rate=None):
     return t, X, A, diag
 
 
-def _kinematic_summary(x: SummaryInput, sx: dict) -> dict:
-    """Peaks of the module's motion from the release on (accelerations of the centre of
-    mass, angular acceleration, specific force) and the largest ramp angle."""
+def _kinematic_summary(x: SummaryInput, sx: dict, module: bool = True) -> dict:
+    """The largest ramp angle and, with a ``module``, the peaks of its motion from the
+    release on (accelerations of the centre of mass, angular acceleration, specific
+    force)."""
+    ra_i = int(np.argmax(sx["ramp_angle"]))
+    ramp = {"peak_ramp_angle": {"value_deg": float(np.degrees(sx["ramp_angle"][ra_i])),
+                                "time": float(x.t[ra_i])}}
+    if not module:
+        return ramp
     g = x.scenario.environment.gravity
     w = x.window
     tw = x.t[w]
@@ -119,7 +125,6 @@ def _kinematic_summary(x: SummaryInput, sx: dict) -> dict:
     am_pk, am_t = peak(tw, np.linalg.norm(a_com, axis=1))
     ey_pk, ey_t = peak(tw, sx["alpha"][w][:, 1])
     sf_pk, sf_t = peak(tw, np.linalg.norm(sx["spec_M"][w], axis=1))
-    ra_i = int(np.argmax(sx["ramp_angle"]))
     return {
         "peak_acceleration": {
             "ax": acc_entry(ax_pk, ax_t),
@@ -128,8 +133,7 @@ def _kinematic_summary(x: SummaryInput, sx: dict) -> dict:
         },
         "peak_angular_acceleration_y": {"value_rad_s2": ey_pk, "time": ey_t},
         "peak_specific_force_g": {"value_g": sf_pk, "time": sf_t},
-        "peak_ramp_angle": {"value_deg": float(np.degrees(sx["ramp_angle"][ra_i])),
-                            "time": float(x.t[ra_i])},
+        **ramp,
     }
 
 
@@ -181,7 +185,7 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
     for _, _, rec in recorder.records:
         if rec.summary is not None:
             summary.update(rec.summary(x))
-    summary.update(_kinematic_summary(x, sx))
+    summary.update(_kinematic_summary(x, sx, module="module" in ld.bodies))
     if "module" in ld.bodies and t.size >= 2:
         rate_c = CRITERIA_SAMPLES_PER_CUTOFF * s.occupants.filter_cutoff
         if s.simulation.sample_rate >= rate_c:
