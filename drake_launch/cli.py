@@ -241,7 +241,7 @@ STABILITY_FLAGS = dict(station="--station", hinge_height="--hinge-height",
 
 def _map_axes(args, s):
     """The map's axes from the flags, each value through the range of its scenario key."""
-    from drake_launch.stability.maps import MAX_AXIS_VALUES, MAX_MAP_POINTS, parse_range
+    from drake_launch.stability.maps import MAX_AXIS_VALUES, MAX_MAP_POINTS, no_repeats, parse_range
     from drake_launch.stability.study import check_stability_args
 
     def axis(flag, text):
@@ -264,6 +264,10 @@ def _map_axes(args, s):
             stations.append(float(x))
         except ValueError:
             raise DrakeLaunchError(f"--stations: {x!r} is not a number or 'none'") from None
+    try:
+        no_repeats(stations, args.stations)
+    except ValueError as exc:
+        raise DrakeLaunchError(f"--stations: {exc}") from None
     n = len(hs) * len(vols) * len(stations)
     if n > MAX_MAP_POINTS:
         raise DrakeLaunchError(f"--hinge-heights x --stations x --pontoon-volumes: {n} points, "

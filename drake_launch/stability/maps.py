@@ -252,4 +252,16 @@ def parse_range(text: str, max_count: int = MAX_AXIS_VALUES) -> list[float]:
         raise ValueError(f"'{text}': no values")
     if len(items) > max_count:
         raise ValueError(f"'{text}': {len(items)} values, at most {max_count} per axis")
-    return [_finite(x, text) for x in items]
+    values = [_finite(x, text) for x in items]
+    no_repeats(values, text)
+    return values
+
+
+def no_repeats(values, text: str) -> None:
+    """ValueError when an axis names a value twice (the map would solve it twice)."""
+    seen = set()
+    for v in values:
+        if v in seen:
+            raise ValueError(f"'{text}': {v if v is not None else 'none'} is given twice; "
+                             "each value once")
+        seen.add(v)

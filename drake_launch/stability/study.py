@@ -40,23 +40,24 @@ def check_stability_args(s, station=None, hinge_height=None, sea_level=0.0,
     check_key_value("ship.hinge_height", h - sea_level,
                     f"{n['sea_level']} {sea_level:g} m (hinge height above the raised water)")
     if station is not None:
+        if not s.module.present:
+            raise ScenarioError(n["station"], "module.present",
+                                f"a module station ({short_repr(station)}) with "
+                                "module.present false: there is no module to place; give "
+                                "no station (the ramp alone) or set module.present true")
         station = check_key_value("initial.module.station", station, n["station"])
         if not 0.0 <= station <= s.ramp.length:
             raise ScenarioError(n["station"], "initial.module.station",
                                 f"value {station:g} m is not on the ramp: allowed [0, "
                                 f"{s.ramp.length:g}] m (0 to ramp.length)")
     if pontoon_volume is not None:
-        v = check_number("float", pontoon_volume, "pontoon_volume", n["pontoon_volume"],
-                         {"range": (0.0, math.inf), "lo_open": True, "unit": "m^3"})
         base = s.pontoon.length * s.pontoon.breadth
         _, _, meta = field_meta("pontoon.height")
         lo, hi = meta["range"]
-        if not lo <= v / base <= hi:
-            raise ScenarioError(n["pontoon_volume"], "pontoon.height",
-                                f"volume {v:g} m^3 gives a pontoon height {v / base:.4g} m "
-                                f"outside pontoon.height's range [{lo:g}, {hi:g}] m: allowed "
-                                f"[{lo * base:.4g}, {hi * base:.4g}] m^3 for a "
-                                f"{s.pontoon.length:g} x {s.pontoon.breadth:g} m pontoon")
+        v = check_number("float", pontoon_volume, "pontoon.height", n["pontoon_volume"],
+                         {"range": (lo * base, hi * base),
+                          "unit": f"m^3 (pontoon.height's range [{lo:g}, {hi:g}] m over the "
+                                  f"{s.pontoon.length:g} x {s.pontoon.breadth:g} m pontoon)"})
         pontoon_volume = v
     return station, hinge_height, sea_level, pontoon_volume
 
