@@ -127,6 +127,15 @@ BODIES = [  # finite values that Drake would refuse with an assertion, or that m
     yaml_case("ship radii against the triangle inequality",
               "ship:\n  radii_of_gyration: [100, 1, 1]\n",
               ["'ship.radii_of_gyration'", "triangle"]),
+    yaml_case("module mass in tonnes", "module:\n  mass: 43.626\n",
+              ["'module.mass'", "43.626 kg", "173.7 m^3", "0.251 kg/m^3", "[10, 8000] kg/m^3",
+               "[1737, 1.39e+06] kg"]),
+    yaml_case("pontoon mass of a few kilograms", "pontoon:\n  mass: 5\n",
+              ["'pontoon.mass'", "52.26 m^3", "[522.6, 4.181e+05] kg"]),
+    yaml_case("module inertia no body in the hull can have",
+              "module:\n  inertia: [1.0e+7, 1.0e+7, 1.0e+7]\n",
+              ["'module.inertia[0]'", "I_xx = 1e+07", "at most 4.349e+05 kg m^2",
+               "radius of gyration would be 15.14 m"]),
     yaml_case("centre of mass outside the hull", "module:\n  center_of_mass: [1e5, 0, 1]\n",
               ["'module.center_of_mass[0]'", "outside the module's hull", "[0, 12.3] m"]),
     yaml_case("start position 1e300 m away",
@@ -274,6 +283,26 @@ def _ellipsoid(extents, subdivisions):
     return m
 
 
+def _shells(*meshes):
+    """One mesh of several closed shells."""
+    return trimesh.util.concatenate(meshes)
+
+
+def _inverted(mesh, offset):
+    mesh = mesh.copy()
+    mesh.apply_translation(offset)
+    mesh.invert()
+    return mesh
+
+
+def _nan_vertex(obj_text: str) -> str:
+    """The OBJ text with its first vertex's x made NaN."""
+    lines = obj_text.splitlines()
+    i = next(k for k, ln in enumerate(lines) if ln.startswith("v "))
+    lines[i] = "v nan " + " ".join(lines[i].split()[2:])
+    return "\n".join(lines) + "\n"
+
+
 def _mesh_bytes(mesh, kind="stl"):
     return mesh.export(file_type=kind)
 
@@ -294,7 +323,11 @@ MESHES = [  # user hull meshes
           "hull.stl": _mesh_bytes(_ellipsoid(MODULE, 7))}),
     Case("panel size 0.05 m", run_args(str(SCENARIO1), "--set", "module.panel_size=0.05"),
          ["'module.panel_size'", "faces", "100000"]),
-    Case("garbage mesh file", run_args(), ["'module.hull_mesh'", "hull.stl"],
+    Case("garbage mesh file", run_args(),
+         ["'module.hull_mesh'", "hull.stl", "neither a binary STL", "nor an ASCII STL"],
+         {"s.yaml": "module:\n  hull_mesh: hull.stl\n",
+          "hull.stl": b"\x00" * 80 + (1000).to_bytes(4, "little") + b"\xff" * 99}),
+    Case("ASCII garbage mesh file", run_args(), ["'module.hull_mesh'", "hull.stl"],
          {"s.yaml": "module:\n  hull_mesh: hull.stl\n", "hull.stl": b"\x00\x01 not a mesh"}),
     Case("mesh with a hole", run_args(), ["'module.hull_mesh'", "not watertight"],
          {"s.yaml": "module:\n  hull_mesh: hull.obj\n",
@@ -302,6 +335,26 @@ MESHES = [  # user hull meshes
                                   m.export(file_type="obj"))[1])(_ellipsoid(MODULE, 2))}),
     Case("mesh not STL or OBJ", run_args(), ["'module.hull_mesh'", "STL or OBJ"],
          {"s.yaml": "module:\n  hull_mesh: hull.ply\n", "hull.ply": b"ply\n"}),
+    Case("hollow mesh (an inner shell inside out)", run_args(),
+         ["'module.hull_mesh'", "2 closed shells", "inside out", "hollow"],
+         {"s.yaml": "module:\n  hull_mesh: hull.stl\n",
+          "hull.stl": _mesh_bytes(_shells(_ellipsoid(MODULE, 2),
+                                          _inverted(_ellipsoid(np.array(MODULE) * 0.8, 2),
+                                                    [1.23, 0, 0.25])))}),
+    Case("mesh of two overlapping shells", run_args(),
+         ["'module.hull_mesh'", "shells 0 and 1 overlap", "count twice"],
+         {"s.yaml": "module:\n  hull_mesh: hull.stl\n",
+          "hull.stl": _mesh_bytes(_shells(_ellipsoid(MODULE, 2),
+                                          _ellipsoid(np.array(MODULE) * 0.5, 2)))}),
+    Case("mesh with a NaN vertex", run_args(), ["'module.hull_mesh'", "non-finite vertex"],
+         {"s.yaml": "module:\n  hull_mesh: hull.obj\n",
+          "hull.obj": _nan_vertex(_ellipsoid(MODULE, 1).export(file_type="obj"))}),
+    Case("pontoon mesh off its centred frame", run_args(),
+         ["'pontoon.hull_mesh'", "origin of the pontoon's centred frame", "z = 0",
+          "[49.4, 50.6] m"],
+         {"s.yaml": "pontoon:\n  hull_mesh: p.stl\n",
+          "p.stl": _mesh_bytes(trimesh.creation.box(extents=(6.7, 6.5, 1.2)).apply_translation(
+              [0, 0, 50.0]))}),
 ]
 
 ST = ["stability", str(SCENARIO1), "--out", "{d}/out", "--no-progress"]

@@ -162,6 +162,28 @@ def make_box_hull(
     return validate_hull(mesh, name=name, source=source)
 
 
+def _check_shells(shells, name: str, source: str) -> None:
+    """Refuse (MeshError) a hull of several closed shells unless they are separate solids
+    (a catamaran's demi-hulls): an inner shell (negative volume, a hollow hull) would
+    take its volume off the buoyancy, and overlapping shells would count the volume they
+    share twice. Overlap is judged by the shells' bounding boxes, which is strict: two
+    solids whose boxes intersect are refused even when the solids themselves do not."""
+    for i, sh in enumerate(shells):
+        if sh.volume <= 0:
+            raise MeshError(
+                f"{source}: mesh '{name}' has {len(shells)} closed shells, one of them inside "
+                f"out (shell {i}, volume {sh.volume:.4g} m^3): a hollow hull; give its outer "
+                "surface alone (the water acts on the outside)")
+    b = np.array([sh.bounds for sh in shells])  # (n, 2, 3)
+    for i in range(len(shells)):
+        for j in range(i + 1, len(shells)):
+            if np.all(b[i, 0] < b[j, 1]) and np.all(b[j, 0] < b[i, 1]):
+                raise MeshError(
+                    f"{source}: mesh '{name}' has {len(shells)} closed shells, and shells {i} "
+                    f"and {j} overlap (their bounds intersect): the volume inside both would "
+                    "count twice; join them into one closed surface (a boolean union)")
+
+
 def validate_hull(mesh: trimesh.Trimesh, name: str, source: str) -> HullMesh:
     """Check that ``mesh`` is a usable closed hull and return it as a :class:`HullMesh`.
 
@@ -197,6 +219,8 @@ def validate_hull(mesh: trimesh.Trimesh, name: str, source: str) -> HullMesh:
             f"{source}: mesh '{name}' has inverted normals (enclosed volume "
             f"{mesh.volume:.4g} m^3 <= 0); faces must wind counter-clockwise seen from outside"
         )
+    if mesh.body_count > 1:
+        _check_shells(mesh.split(only_watertight=False), name, source)
     return HullMesh(
         name=name,
         vertices_B=np.array(mesh.vertices, dtype=float),
@@ -222,15 +246,40 @@ def load_hull_mesh(path: str | Path, name: str) -> HullMesh:
     return _load_cached(str(p.resolve()), st.st_mtime_ns, st.st_size, name, str(p))
 
 
+def _stl_kind(path: str) -> str | None:
+    """'binary' when the file's size is that of a binary STL with the triangle count in
+    its header (84 + 50 n bytes), 'ascii' when it is text (UTF-8, of which ASCII is a
+    part, as trimesh reads it first), else None. (trimesh
+    reads anything that is not a binary STL as text, with an optional encoding detector
+    whose absence it reports as an ImportError: this says what the file is instead.)"""
+    with open(path, "rb") as f:
+        head = f.read(84)
+        size = f.seek(0, 2)
+    if len(head) == 84 and size == 84 + 50 * int.from_bytes(head[80:84], "little"):
+        return "binary"
+    with open(path, "rb") as f:
+        try:
+            f.read().decode("utf-8")
+        except UnicodeDecodeError:
+            return None
+    return "ascii"
+
+
 @functools.lru_cache(maxsize=8)
 def _load_cached(path: str, mtime_ns: int, size: int, name: str, shown: str) -> HullMesh:
+    if path.lower().endswith(".stl") and not _stl_kind(path):
+        raise MeshError(f"{shown}: cannot read hull mesh for '{name}': neither a binary STL "
+                        "(its size does not match its triangle count) nor an ASCII STL")
     try:
-        mesh = trimesh.load(path, force="mesh", process=True)
+        mesh = trimesh.load(path, force="mesh", process=False)
     except Exception as exc:  # trimesh raises many types for unreadable files
         text = " ".join(str(exc).split())[:200]
         raise MeshError(f"{shown}: cannot read hull mesh for '{name}': {text}") from None
     if not isinstance(mesh, trimesh.Trimesh):
         raise MeshError(f"{shown}: file for '{name}' holds no triangle mesh")
+    if not np.all(np.isfinite(mesh.vertices)):  # before processing drops them
+        raise MeshError(f"{shown}: mesh '{name}' has non-finite vertex coordinates")
+    mesh.process()  # merge duplicate vertices (as trimesh.load(process=True) does)
     hull = validate_hull(mesh, name=name, source=shown)
     hull.vertices_B.setflags(write=False)
     hull.faces.setflags(write=False)

@@ -68,3 +68,15 @@ def test_missing_and_unknown_files(tmp_path):
     bad.write_text("x")
     with pytest.raises(MeshError, match="STL or OBJ"):
         load_hull_mesh(bad, "module")
+
+
+def test_separate_solids_are_one_hull_and_their_volumes_add(tmp_path):
+    """A catamaran's two demi-hulls (closed shells apart from each other) are accepted:
+    the hull's volume is the sum of trimesh's volumes of the two boxes."""
+    a = trimesh.creation.box(extents=(12.0, 1.5, 2.0)).apply_translation([6.0, -2.0, 1.0])
+    b = trimesh.creation.box(extents=(12.0, 1.5, 2.0)).apply_translation([6.0, 2.0, 1.0])
+    path = tmp_path / "cat.stl"
+    trimesh.util.concatenate([a, b]).export(path)
+    hull = load_hull_mesh(path, "module")
+    assert hull.volume == pytest.approx(a.volume + b.volume, rel=1e-12)
+    assert a.volume == pytest.approx(36.0)
