@@ -252,6 +252,12 @@ TABLES = [  # wave component tables, elevation records, RAO tables
          {"s.yaml": _waves("record", "missing.csv")}),
     table_case("NaN period", COMPONENTS + "1.0,nan,0,0\n", ["line 2", "'period_s'",
                                                              "not a finite"]),
+    table_case("both period and frequency", "amplitude_m,period_s,frequency_hz,phase_deg,"
+               "direction_deg\n1,8,0.2,0,0\n", ["period_s, frequency_hz", "give one of"]),
+    table_case("a misspelt column", "amplitude_m,period_s,phase_deg,direction_deg,"
+               "drection_deg\n1,8,0,0,0\n", ["unknown columns drection_deg", "allowed:"]),
+    table_case("a component steeper than breaking", COMPONENTS + "3.0,1.0,0,0\n",
+               ["amplitude 3 m at period 1 s", "Miche's breaking limit", "0.222 m"]),
     table_case("negative amplitude", COMPONENTS + "-1.0,8,0,0\n",
                ["'amplitude_m'", "outside [0, 15] m"]),
     table_case("zero period", COMPONENTS + "1.0,0,0,0\n", ["'period_s'", "(0.5, 40] s"]),

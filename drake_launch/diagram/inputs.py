@@ -94,17 +94,18 @@ def check_mass_properties(s: Scenario, name: str, vertices_B, volume: float,
 
 
 def check_sea_steepness(s: Scenario, source: str = "") -> None:
-    """Refuse a regular wave steeper than Miche's breaking limit (no such wave exists), and
-    warn of a sea state steeper than observed seas (`sea_states.SEA_STEEPNESS_WARN`)."""
-    import math
+    """Refuse a regular wave, or a component of a wave table or record, steeper than
+    Miche's breaking limit (no such wave exists), and warn of a sea state steeper than
+    observed seas (`sea_states.SEA_STEEPNESS_WARN`, `steep_sea`)."""
     import warnings
 
     if not s.effects.waves:
         return
     env = s.environment
     depth = math.inf if env.water_depth is None else float(env.water_depth)
-    if s.waves.sea == "regular" and s.waves.regular.height > 0.0:
-        r = s.waves.regular
+    w = s.waves
+    if w.sea == "regular" and w.regular.height > 0.0:
+        r = w.regular
         h_max = sea_states.breaking_height(r.period, depth, env.gravity)
         if r.height > h_max:
             raise ScenarioError(source, "waves.regular.height",
@@ -112,26 +113,62 @@ def check_sea_steepness(s: Scenario, source: str = "") -> None:
                                 f"steeper than a wave can be: Miche's breaking limit "
                                 f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
                                 f"{h_max:.3g} m")
-    steep = steep_spectrum(s)
+    if w.sea in ("table", "record"):
+        key, a, om = _components(s)
+        bad = np.flatnonzero(2.0 * a > sea_states.breaking_heights(om, depth, env.gravity))
+        if bad.size:
+            i = int(bad[np.argmax(a[bad])])
+            h_max = sea_states.breaking_height(2 * math.pi / om[i], depth, env.gravity)
+            what = ("its component" if key == "waves.table" else "its harmonic")
+            raise ScenarioError(getattr(w, key.split(".")[1]), key,
+                                f"{what} of amplitude {a[i]:.4g} m at period "
+                                f"{2 * math.pi / om[i]:.4g} s (H = {2 * a[i]:.4g} m) is "
+                                f"steeper than a wave can be: Miche's breaking limit "
+                                f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
+                                f"{h_max:.3g} m ({bad.size} of {a.size} such)")
+    steep = steep_sea(s)
     if steep is not None:
-        sp = s.waves.spectrum
+        key, hs, tp, ratio = steep
         # One message for every caller (the CLI, the build, the run check the same
         # scenario): shown once.
         warnings.warn(SeaStateWarning(
-            f"waves.spectrum: Hs = {sp.hs:g} m at Tp = {sp.tp:g} s has Hs/lambda_p = "
-            f"1/{1 / steep:.3g}, steeper than observed seas "
+            f"{key}: Hs = {hs:.3g} m at Tp = {tp:.3g} s has Hs/lambda_p = "
+            f"1/{1 / ratio:.3g}, steeper than observed seas "
             f"(1/{1 / sea_states.SEA_STEEPNESS_WARN:.3g}; severe seas lie near 1/16 to 1/20): "
             "such a sea breaks, and linear waves do not describe it"), stacklevel=2)
 
 
-def steep_spectrum(s: Scenario) -> float | None:
-    """Hs/λp of the scenario's wave spectrum when it is steeper than observed seas
-    (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves or a spectrum)."""
-    if not (s.effects.waves and s.waves.sea == "spectrum" and s.waves.spectrum.hs > 0.0):
+def _components(s: Scenario):
+    """(key, amplitudes, angular frequencies) of the scenario's wave table or record, from
+    the readers the simulation uses."""
+    w = s.waves
+    if w.sea == "table":
+        a, om, _, _ = sea_states.table_components(w.table)
+        return "waves.table", a, om
+    a, om, _, _ = sea_states.record_components(w.record, w.record_direction_deg,
+                                               w.record_components)
+    return "waves.record", a, om
+
+
+def steep_sea(s: Scenario) -> tuple[str, float, float, float] | None:
+    """(key, Hs, Tp, Hs/λp) of the scenario's irregular sea (a spectrum, or a wave table or
+    record of more than one component: `sea_states.component_sea`) when it is steeper
+    than observed seas (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves or
+    with a regular wave, which Miche's limit bounds)."""
+    w = s.waves
+    if not s.effects.waves:
         return None
-    sp = s.waves.spectrum
-    steep = sea_states.significant_steepness(sp.hs, sp.tp, s.environment.gravity)
-    return steep if steep > sea_states.SEA_STEEPNESS_WARN else None
+    if w.sea == "spectrum" and w.spectrum.hs > 0.0:
+        key, hs, tp = "waves.spectrum", w.spectrum.hs, w.spectrum.tp
+    elif w.sea in ("table", "record"):
+        key, a, om = _components(s)
+        if a.size < 2:
+            return None
+        hs, tp = sea_states.component_sea(a, om)
+    else:
+        return None
+    steep = sea_states.significant_steepness(hs, tp, s.environment.gravity)
+    return (key, hs, tp, steep) if steep > sea_states.SEA_STEEPNESS_WARN else None
 
 
 class SeaStateWarning(UserWarning):

@@ -150,7 +150,8 @@ def read_numeric_table(path, key: str, what: str, columns, min_rows: int = 1):
 
 def require_columns(p, key: str, what: str, header, needed, one_of=()):
     """Raise naming the missing columns unless ``header`` has all ``needed`` and, if
-    ``one_of`` is given, at least one of them; return the first of ``one_of`` present."""
+    ``one_of`` is given, exactly one of them; raise naming any other column (a misspelt
+    column would otherwise be ignored); return the one of ``one_of`` present."""
     missing = [c for c in needed if c not in header]
     present = [c for c in one_of if c in header]
     if one_of and not present:
@@ -158,6 +159,13 @@ def require_columns(p, key: str, what: str, header, needed, one_of=()):
     if missing:
         raise ScenarioError(str(p), key, f"the {what} lacks the columns "
                             f"{', '.join(missing)}; found: {', '.join(header) or 'none'}")
+    if len(present) > 1:
+        raise ScenarioError(str(p), key, f"the {what} has the columns {', '.join(present)}: "
+                            f"give one of {', '.join(one_of)}, which say the same thing")
+    unknown = [c for c in header if c not in needed and c not in one_of]
+    if unknown:
+        raise ScenarioError(str(p), key, f"the {what} has unknown columns "
+                            f"{', '.join(unknown)}; allowed: {', '.join((*needed, *one_of))}")
     return present[0] if present else None
 
 

@@ -218,21 +218,28 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
 
 def _warn_steep_seas(jobs) -> None:
     """One warning for all the launches whose sea is steeper than observed seas
-    (`diagram.inputs.steep_spectrum`); the workers leave it out of their launches."""
+    (`diagram.inputs.steep_sea`); the workers leave it out of their launches."""
     import warnings
 
-    from drake_launch.diagram.inputs import SeaStateWarning, steep_spectrum
+    from drake_launch.diagram.inputs import SeaStateWarning, steep_sea
+    from drake_launch.errors import DrakeLaunchError
     from drake_launch.waves.sea_states import SEA_STEEPNESS_WARN
 
-    steep = [(launch.launch_id, scenario.waves.spectrum) for launch, scenario in jobs
-             if steep_spectrum(scenario) is not None]
+    steep = []
+    for launch, scenario in jobs:
+        try:
+            found = steep_sea(scenario)
+        except DrakeLaunchError:  # an unreadable table: that launch's own bad-input row
+            continue
+        if found is not None:
+            steep.append((launch.launch_id, found))
     if steep:
-        first, sp = steep[0]
+        first, (key, hs, tp, _) = steep[0]
         warnings.warn(SeaStateWarning(
             f"{len(steep)} of {len(jobs)} launches have a sea steeper than observed seas "
-            f"(Hs/lambda_p above 1/{1 / SEA_STEEPNESS_WARN:.3g}, e.g. launch {first}: Hs "
-            f"{sp.hs:g} m, Tp {sp.tp:g} s); they run, but such seas break and linear waves "
-            "do not describe them"), stacklevel=2)
+            f"(Hs/lambda_p above 1/{1 / SEA_STEEPNESS_WARN:.3g}, e.g. launch {first}: "
+            f"{key} Hs {hs:.3g} m, Tp {tp:.3g} s); they run, but such seas break and linear "
+            "waves do not describe them"), stacklevel=2)
 
 
 def _not_ok(counts: Counter) -> str:

@@ -203,11 +203,24 @@ MICHE = 0.142
 SEA_STEEPNESS_WARN = 1.0 / 15.0
 
 
+def breaking_heights(w: np.ndarray, depth: float, g: float) -> np.ndarray:
+    """Miche's highest regular waves [m] of angular frequencies ``w`` [rad/s] in water
+    ``depth`` [m] (inf: deep): H = MICHE λ tanh(k d), k from the dispersion relation
+    (`field.wave_number`)."""
+    k = wave_number(np.asarray(w, float), depth, g)
+    return MICHE * (2 * math.pi / k) * (np.tanh(k * depth) if math.isfinite(depth) else 1.0)
+
+
 def breaking_height(period: float, depth: float, g: float) -> float:
-    """Miche's highest regular wave [m] of ``period`` [s] in water ``depth`` [m] (inf: deep):
-    H = MICHE λ tanh(k d), k from the dispersion relation (`field.wave_number`)."""
-    k = float(wave_number(np.array([2 * math.pi / period]), depth, g)[0])
-    return MICHE * (2 * math.pi / k) * (math.tanh(k * depth) if math.isfinite(depth) else 1.0)
+    """Miche's highest regular wave [m] of ``period`` [s] (`breaking_heights`)."""
+    return float(breaking_heights(np.array([2 * math.pi / period]), depth, g)[0])
+
+
+def component_sea(a: np.ndarray, w: np.ndarray) -> tuple[float, float]:
+    """(Hs, Tp) of a sum of components of amplitudes ``a`` [m] and angular frequencies
+    ``w`` [rad/s]: Hs = 4 √m0 with m0 = Σ a²/2, Tp the period of the most energetic one."""
+    a = np.asarray(a, float)
+    return 4.0 * math.sqrt(float(np.sum(a * a)) / 2.0), 2 * math.pi / float(w[np.argmax(a)])
 
 
 def significant_steepness(hs: float, tp: float, g: float) -> float:

@@ -81,6 +81,60 @@ def test_a_sea_steeper_than_observed_seas_is_warned_of_not_refused():
         check_sea_steepness(spectrum(0.99 * G * 8.0**2 / (2 * math.pi) / 15, 8.0))
 
 
+def _table(tmp_path, rows):
+    path = tmp_path / "comps.csv"
+    path.write_text("amplitude_m,period_s,phase_deg,direction_deg\n"
+                    + "".join(f"{a},{T},0,0\n" for a, T in rows))
+    return make_scenario("effects.waves=true", "waves.sea=table", f"waves.table={path}"), path
+
+
+def test_a_table_component_steeper_than_breaking_is_refused_naming_the_file(tmp_path):
+    """A wave table is a sum of regular components: one whose H = 2a exceeds Miche's limit
+    at its period (deep water, by hand: 0.142 g T² / (2π), 0.2216 m at 1 s) is refused,
+    naming the table and the key; just below it passes."""
+    H1 = 0.142 * G / (2 * math.pi)
+    check_sea_steepness(_table(tmp_path, [(0.99 * H1 / 2, 1.0), (1.0, 12.0)])[0])
+    s, path = _table(tmp_path, [(1.0, 12.0), (1.01 * H1 / 2, 1.0)])
+    with pytest.raises(ScenarioError) as e:
+        check_sea_steepness(s)
+    msg = str(e.value)
+    assert msg.startswith(f"{path}: key 'waves.table'") and "period 1 s" in msg
+    assert f"at most {H1:.3g} m" in msg and "(1 of 2 such)" in msg
+
+
+def test_a_steep_table_sea_is_warned_of_with_its_hs_and_tp(tmp_path):
+    """Hs = 4 √(Σ a²/2) and Tp of the most energetic component, by hand: amplitudes 2 m at
+    6 s and 1 m at 8 s give Hs = 4 √2.5 = 6.32 m at Tp 6 s, Hs/λp = 1/8.9 (each component
+    below Miche's limit); 0.5 m and 0.2 m at 8 s and 10 s do not warn."""
+    hs = 4 * math.sqrt((2.0**2 + 1.0**2) / 2)
+    lam = G * 6.0**2 / (2 * math.pi)
+    with pytest.warns(SeaStateWarning, match=rf"waves.table: Hs = {hs:.3g} m at Tp = 6 s "
+                                             rf"has Hs/lambda_p = 1/{lam / hs:.3g}"):
+        check_sea_steepness(_table(tmp_path, [(2.0, 6.0), (1.0, 8.0)])[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SeaStateWarning)
+        check_sea_steepness(_table(tmp_path, [(0.5, 8.0), (0.2, 10.0)])[0])
+
+
+def test_a_record_with_a_harmonic_steeper_than_breaking_is_refused(tmp_path):
+    """A record of a 3 m amplitude, 1 s wave (20 samples a period) holds a harmonic 27
+    times Miche's limit: refused naming the record; the same at 10 cm (H/λ = 0.128, below
+    the limit) is run, with the warning of a sea steeper than observed seas."""
+    t = np.arange(0.0, 100.0, 0.05)
+    path = tmp_path / "rec.csv"
+    for amp, refused in ((3.0, True), (0.1, False)):
+        path.write_text("time_s,elevation_m\n" + "".join(
+            f"{ti:.2f},{amp * math.sin(2 * math.pi * ti):.6f}\n" for ti in t))
+        s = make_scenario("effects.waves=true", "waves.sea=record", f"waves.record={path}")
+        if refused:
+            with pytest.raises(ScenarioError, match=r"key 'waves.record'.*harmonic of "
+                                                    r"amplitude 3 m at period 1 s"):
+                check_sea_steepness(s)
+        else:
+            with pytest.warns(SeaStateWarning, match="waves.record: Hs = 0.283 m at Tp = 1 s"):
+                check_sea_steepness(s)
+
+
 def test_a_sea_beyond_a_hull_s_bem_frequencies_is_warned_of():
     """More than 1 % of the variance above the BEM data's last frequency (where the
     diffraction force is held at its last value) is said; a sea within the range is not."""
