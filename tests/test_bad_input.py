@@ -127,6 +127,11 @@ BODIES = [  # finite values that Drake would refuse with an assertion, or that m
     yaml_case("ship radii against the triangle inequality",
               "ship:\n  radii_of_gyration: [100, 1, 1]\n",
               ["'ship.radii_of_gyration'", "triangle"]),
+    yaml_case("spread spectrum's components not frequencies x directions",
+              "effects:\n  waves: true\nwaves:\n  sea: spectrum\n  spectrum:\n"
+              "    spreading_s: 10\n    directions: 5\n    components: 7\n",
+              ["'waves.spectrum.components'", "not a multiple", "directions = 5",
+               "here 5 or 10"]),
     yaml_case("module mass in tonnes", "module:\n  mass: 43.626\n",
               ["'module.mass'", "43.626 kg", "173.7 m^3", "0.251 kg/m^3", "[10, 8000] kg/m^3",
                "[1737, 1.39e+06] kg"]),
