@@ -623,7 +623,23 @@ def _set_path(data: dict, dotted: str, value, source: str):
         if not isinstance(child, dict):
             raise ScenarioError(source, dotted, f"'{p}' is not a section")
         node = child
-    node[parts[-1]] = value
+    old = node.get(parts[-1])
+    if isinstance(value, dict) and isinstance(old, dict):
+        # A section's value is merged over what the file gives it, key by key (as `--set
+        # module.mass=...` would), not a replacement that resets its other keys.
+        node[parts[-1]] = _merged(old, value)
+    else:
+        node[parts[-1]] = value
+
+
+def _merged(base: dict, over: dict) -> dict:
+    """``over`` merged into a copy of ``base``: sections recursively, any other value
+    replaced."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) \
+            else v
+    return out
 
 
 def parse_override(text, source: str = "--set"):

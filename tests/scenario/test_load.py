@@ -33,6 +33,22 @@ def test_overrides_merge_over_file_and_defaults():
     assert s.module.breadth == 5.65  # untouched default
 
 
+def test_a_section_override_merges_into_the_file_s_section():
+    """`--set 'module={mass: 40000}'` sets the module's mass and keeps the file's other
+    module keys (scenario 1 sets hydrodynamic_model: paper, not the default bem); nested
+    sections merge too, and a list is replaced whole."""
+    s = load_scenario(SCENARIO1, ["module={mass: 40000}"])
+    assert s.module.mass == 40000.0
+    assert s.module.hydrodynamic_model == "paper"  # the file's, not the default bem
+    s = load_scenario(SCENARIO1, ["initial={module: {station: 2.0}}",
+                                  "module={center_of_mass: [6.0, 0.0, 1.0]}"])
+    base = load_scenario(SCENARIO1)
+    assert s.initial.module.station == 2.0
+    assert s.initial.ramp_angle_deg == base.initial.ramp_angle_deg
+    assert s.initial.module.placement == base.initial.module.placement
+    assert s.module.center_of_mass == [6.0, 0.0, 1.0]
+
+
 def test_dump_and_reload_is_identity(tmp_path):
     s = load_scenario(SCENARIO1)
     p = tmp_path / "again.yaml"
