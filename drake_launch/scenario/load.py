@@ -224,18 +224,20 @@ def parse_yaml(text: str, source: str, what: str = "<file>"):
         loader.dispose()
 
 
-def read_scenario_text(path: Path) -> str:
-    """The text of a scenario file: at most MAX_SCENARIO_BYTES, UTF-8 (a BOM is allowed)."""
+def read_scenario_text(path: Path, kind: str = "scenario") -> str:
+    """The text of a scenario file (or another YAML file of this package, a sweep file:
+    ``kind`` names it in messages): at most MAX_SCENARIO_BYTES, UTF-8 (a BOM is allowed)."""
     src = str(path)
     try:
         if not path.is_file():
-            what = "is a folder, not a file" if path.is_dir() else "scenario file not found"
+            what = (f"is a folder, not a {kind} file" if path.is_dir()
+                    else f"{kind} file not found")
             raise ScenarioError(src, "<file>", what)
         size = path.stat().st_size
         if size > MAX_SCENARIO_BYTES:
             raise ScenarioError(src, "<file>", f"{size} bytes: larger than the "
-                                f"{MAX_SCENARIO_BYTES} bytes a scenario may have (one with "
-                                "every key is about 12 kB)")
+                                f"{MAX_SCENARIO_BYTES} bytes a {kind} file may have (a "
+                                "scenario with every key is about 12 kB)")
         raw = path.read_bytes()
     except OSError as exc:
         raise ScenarioError(src, "<file>", f"cannot read: {exc.strerror or exc}") from None
@@ -244,6 +246,17 @@ def read_scenario_text(path: Path) -> str:
     except UnicodeDecodeError as exc:
         raise ScenarioError(src, "<file>", f"not UTF-8 text (byte 0x{raw[exc.start]:02x} at "
                             f"offset {exc.start}); save the file as UTF-8") from None
+
+
+def read_yaml_file(path: Path, kind: str = "scenario"):
+    """The data of a scenario (or sweep) YAML file, read with `read_scenario_text` and
+    parsed with `parse_yaml` (no duplicate key, aliases bounded, no custom tag); top-level
+    keys starting with '_' are dropped, pydrake's convention for private keys (templates
+    for anchors). None for an empty document."""
+    data = parse_yaml(read_scenario_text(path, kind), str(path))
+    if isinstance(data, dict):
+        data = {k: v for k, v in data.items() if not (isinstance(k, str) and k.startswith("_"))}
+    return data
 
 
 # --------------------------------------------------------------------------- schema
@@ -296,9 +309,10 @@ def _as_number(value):
     return value
 
 
-def _check_run_name(value: str, key: str, source: str) -> None:
-    """The scenario name names the default output folder runs/<name>: one plain folder
-    name, so that it cannot point outside runs/."""
+def check_run_name(value: str, key: str, source: str, folder: str = "runs/<name>") -> None:
+    """The scenario name names the default output folder runs/<name> (a sweep's name
+    runs/<name>_sweep, ``folder``): one plain folder name, so that it cannot point
+    outside runs/."""
     bad = None
     if not value.strip():
         bad = "must not be empty"
@@ -312,16 +326,13 @@ def _check_run_name(value: str, key: str, source: str) -> None:
         bad = "must not contain control characters"
     if bad:
         raise ScenarioError(source, key, f"{short_repr(value)} {bad}: the name is the output "
-                            "folder runs/<name>, one plain folder name")
+                            f"folder {folder}, one plain folder name")
 
 
 def _check_string(value: str, key: str, source: str, meta) -> None:
-    if len(value) > MAX_STRING_CHARS:
-        raise ScenarioError(source, key, f"longer than {MAX_STRING_CHARS} characters")
-    if _CONTROL.search(value):
-        raise ScenarioError(source, key, f"{short_repr(value)} contains control characters")
+    check_string(value, key, source)
     if key == "name":
-        _check_run_name(value, key, source)
+        check_run_name(value, key, source)
     elif key.endswith(("hull_mesh", "rao_table", "waves.table", "waves.record")) \
             and ("\n" in value or "\t" in value):
         raise ScenarioError(source, key, f"{short_repr(value)}: a file path has no line "
@@ -330,6 +341,14 @@ def _check_string(value: str, key: str, source: str, meta) -> None:
     if choices and value not in choices:
         raise ScenarioError(source, key,
                             f"{short_repr(value)} is not one of: {', '.join(choices)}")
+
+
+def check_string(value: str, key: str, source: str) -> None:
+    """A free-text string value (a description): its length and no control characters."""
+    if len(value) > MAX_STRING_CHARS:
+        raise ScenarioError(source, key, f"longer than {MAX_STRING_CHARS} characters")
+    if _CONTROL.search(value):
+        raise ScenarioError(source, key, f"{short_repr(value)} contains control characters")
 
 
 def _show(value) -> str:
@@ -734,12 +753,7 @@ def load_scenario(path: str | Path, overrides: typing.Sequence[str] = ()) -> Sce
     if isinstance(path, str) and ("\x00" in path or not path.strip()):
         raise ScenarioError(short_repr(path), "<file>", "not a usable file path")
     p = Path(path)
-    text = read_scenario_text(p)
-    data = parse_yaml(text, str(p))
-    if isinstance(data, dict):
-        # pydrake's convention: top-level keys starting with '_' are private (templates
-        # for anchors) and dropped.
-        data = {k: v for k, v in data.items() if not (isinstance(k, str) and k.startswith("_"))}
+    data = read_yaml_file(p)
     return scenario_from_data(data, source=str(p), base_dir=p.parent, overrides=overrides)
 
 

@@ -57,10 +57,19 @@ import typing
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_load_typed
 
 from drake_launch.errors import ScenarioError
-from drake_launch.scenario.load import _field_kind, check_raw, dump_scenario, scenario_from_data
+from drake_launch.scenario.load import (
+    _field_kind,
+    check_raw,
+    check_run_name,
+    check_string,
+    dump_scenario,
+    read_yaml_file,
+    scenario_from_data,
+    short_repr,
+)
 from drake_launch.scenario.schema import Scenario
 
 # No `from __future__ import annotations` here: pydrake's yaml_load_typed reads the field
@@ -426,6 +435,25 @@ def _need_numbers(v, src, key, n):
     return out
 
 
+def _need_value(v, src, key):
+    """``v`` is a value of one scenario key as `Value` holds it: a number, a bool, a
+    string, null, or a list of numbers (a section or a nested list is refused here, not
+    left to the typed loader's message without a key)."""
+    if isinstance(v, dict):
+        inner = next(iter(v.items()), None)
+        eg = (f" ({key.split('.', 1)[-1]}.{inner[0]}: {short_repr(inner[1])})"
+              if inner is not None else "")
+        raise ScenarioError(src, key, f"a section ({short_repr(v)}) is not a value here: "
+                            f"give its keys one by one as dotted keys{eg}, each with "
+                            "one value")
+    if isinstance(v, list):
+        for i, x in enumerate(v):
+            x = _number(x)
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise ScenarioError(src, f"{key}[{i}]", "a list value holds numbers only, "
+                                    f"got {short_repr(x)}")
+
+
 def _normalise(raw, src) -> dict:
     """Check the file's structure and bring it to the shape of `SweepFile`."""
     _need_mapping(raw, src, "<top level>", "a mapping of keys")
@@ -441,9 +469,14 @@ def _normalise(raw, src) -> dict:
         if raw.get(k) is not None:
             if not isinstance(raw[k], str):
                 raise ScenarioError(src, k, f"expected a string, got {raw[k]!r}")
+            check_string(raw[k], k, src)
+            if k == "name":  # as a scenario's name: it names the folder runs/<name>_sweep
+                check_run_name(raw[k], k, src, folder="runs/<name>_sweep")
             out[k] = raw[k]
     if raw.get("set") is not None:
         _need_mapping(raw["set"], src, "set", "a mapping of scenario key -> value")
+        for k, v in raw["set"].items():
+            _need_value(v, src, f"set.{k}")
         out["set"] = dict(raw["set"])
     if raw.get("grid") is not None and raw.get("monte_carlo") is not None:
         raise ScenarioError(src, "grid", "give either grid or monte_carlo, not both")
@@ -459,6 +492,8 @@ def _normalise(raw, src) -> dict:
             if isinstance(v, list):
                 if not v:
                     raise ScenarioError(src, key, "empty list of values")
+                for x in v:
+                    _need_value(x, src, key)
                 out["grid"][k] = {"values": v}
             elif isinstance(v, dict):
                 if set(v) != {"start", "stop", "step"}:
@@ -513,6 +548,8 @@ def _normalise(raw, src) -> dict:
             if kind == "choice":
                 if not isinstance(d["choice"], list) or not d["choice"]:
                     raise ScenarioError(src, f"{key}.choice", "expected a non-empty list")
+                for x in d["choice"]:
+                    _need_value(x, src, f"{key}.choice")
                 nd["choice"] = d["choice"]
             else:
                 a, b = _need_numbers(d[kind], src, f"{key}.{kind}", 2)
@@ -648,13 +685,10 @@ def load_sweep(path: str | Path) -> Sweep:
     """
     p = Path(path)
     src = str(p)
-    if not p.is_file():
-        raise ScenarioError(src, "<file>", "sweep file not found")
-    try:
-        raw = yaml_load_data(p.read_text()) or {}
-    except Exception as exc:
-        raise ScenarioError(src, "<file>", f"not valid YAML: {exc}") from None
-    norm = _normalise(raw, src)
+    # The scenario files' reader: a folder or a missing file named as such, UTF-8, size,
+    # no duplicate key, aliases bounded.
+    raw = read_yaml_file(p, kind="sweep")
+    norm = _normalise({} if raw is None else raw, src)
     try:
         spec = yaml_load_typed(schema=SweepFile, data=yaml_dump(norm))
     except Exception as exc:  # the structure was checked; anything left is reported plainly
@@ -668,11 +702,9 @@ def load_sweep(path: str | Path) -> Sweep:
 
     base_path = (p.parent / spec.scenario).resolve()
     if not base_path.is_file():
-        raise ScenarioError(src, "scenario", f"base scenario file not found: {base_path}")
-    try:
-        base_data = yaml_load_data(base_path.read_text()) or {}
-    except Exception as exc:
-        raise ScenarioError(str(base_path), "<file>", f"not valid YAML: {exc}") from None
+        what = "is a folder" if base_path.is_dir() else "not found"
+        raise ScenarioError(src, "scenario", f"base scenario file {what}: {base_path}")
+    base_data = read_yaml_file(base_path) or {}
     base0 = scenario_from_data(copy.deepcopy(base_data), source=str(base_path),
                                base_dir=base_path.parent)
 

@@ -100,7 +100,9 @@ def load_recorded_run(run_dir) -> LaunchResult:
     integrator statistics or step records)."""
     d = Path(run_dir)
     if not d.is_dir():
-        raise PlaybackError(f"{d}: no such run folder")
+        what = ("is a file, not a run folder (the folder 'drake-launch run' writes)"
+                if d.exists() else "no such run folder")
+        raise PlaybackError(f"{d}: {what}")
     columns, poses = load_trajectory(d / "trajectory.npz")
     scenario_path = d / "scenario_resolved.yaml"
     if not scenario_path.is_file():

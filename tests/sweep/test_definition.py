@@ -198,3 +198,52 @@ def test_example_sweeps_load_and_every_launch_resolves(name, n):
     assert len(sw.launches) == n
     for launch in sw.launches:
         sw.scenario(launch)  # none is a bad input
+
+
+@pytest.mark.parametrize("body,key,words", [
+    ("name: {tmp}/escaped\n", "name", "one plain folder name"),
+    ("name: ../../escaped\n", "name", "must not contain '/'"),
+    ("name: .hidden\n", "name", "must not start with '.'"),
+    ("grid:\n  module.mass: [40000, 45000]\n  module.mass: [50000]\n", "grid.module.mass",
+     "duplicate key (lines 3 and 4)"),
+    ("set:\n  simulation.duration: 1.0\ngrid:\n  module.mass: [40000]\n"
+     "set:\n  simulation.duration: 2.0\n", "set", "duplicate key (lines 2 and 6)"),
+    ("set:\n  simulation.duration: 1.0\n  module: {mass: 40000}\n", "set.module",
+     "give its keys one by one as dotted keys (module.mass: 40000)"),
+    ("grid:\n  module.mass: [{a: 1}]\n", "grid.module.mass", "is not a value here"),
+    ("grid:\n  module.center_of_mass: [[6.0, 0.0, x]]\n", "grid.module.center_of_mass[2]",
+     "numbers only"),
+])
+def test_sweep_file_refused_as_a_scenario_file_is(tmp_path, monkeypatch, capsys, body, key,
+                                                  words):
+    """The sweep file is read by the scenario files' reader (duplicate keys refused, with
+    their lines), its name is checked as a scenario's (it names runs/<name>_sweep), a
+    section is no value of `set`; exit 2, one line, nothing written (the default --out
+    of the name either)."""
+    path = write_sweep(tmp_path, body.replace("{tmp}", str(tmp_path)))
+    with pytest.raises(ScenarioError) as e:
+        load_sweep(path)
+    assert e.value.key == key and words in e.value.problem, e.value
+    work = tmp_path / "cwd"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    assert main(["sweep", str(path), "--no-progress", "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(path) in err and f"'{key}'" in err, err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["cwd", "sweep.yaml"]
+
+
+def test_a_duplicate_key_in_the_base_scenario_is_refused(tmp_path, capsys):
+    base = tmp_path / "base.yaml"
+    base.write_text("name: b\nseed: 1\nseed: 2\n")
+    path = write_sweep(tmp_path, "seeds: 2\n", scenario=base)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{base}: key 'seed': duplicate key" in err and len(err.splitlines()) == 1
+
+
+def test_a_folder_is_not_a_sweep_file(tmp_path, capsys):
+    assert main(["sweep", str(tmp_path), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{tmp_path}: key '<file>': is a folder, not a sweep file" in err
+    assert list(tmp_path.iterdir()) == []

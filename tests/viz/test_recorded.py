@@ -57,6 +57,9 @@ def test_a_recorded_run_plays_the_same_animation_as_the_run(run_dir):
 def test_not_a_run_folder_is_refused_with_the_file_named(tmp_path):
     with pytest.raises(PlaybackError, match="no such run folder"):
         load_recorded_run(tmp_path / "absent")
+    (tmp_path / "afile").write_text("x")
+    with pytest.raises(PlaybackError, match="afile: is a file, not a run folder"):
+        load_recorded_run(tmp_path / "afile")
     with pytest.raises(PlaybackError, match="trajectory.npz: not found"):
         load_recorded_run(tmp_path)
 
