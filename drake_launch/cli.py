@@ -448,7 +448,7 @@ def _add_sweep_parser(sub):
 
 def _cmd_sweep(args) -> int:
     from drake_launch.sweep.definition import load_sweep
-    from drake_launch.sweep.run import SweepAborted, run_sweep
+    from drake_launch.sweep.run import SweepAborted, check_sweep_folder, run_sweep
 
     sweep = load_sweep(args.sweep)
     out = args.out or Path("runs") / f"{sweep.name}_sweep"
@@ -457,6 +457,7 @@ def _cmd_sweep(args) -> int:
         raise DrakeLaunchError(f"--workers {args.workers}: 1 to {cores} (the cores available; "
                                "one worker process per core; --scheduler for a larger "
                                "cluster)")
+    check_sweep_folder(out)  # a refused folder before the sweep's first line (run_sweep again)
     print(sweep.describe(), flush=True)
     try:
         report = run_sweep(sweep, out, workers=args.workers, scheduler=args.scheduler,

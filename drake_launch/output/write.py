@@ -83,10 +83,13 @@ def _is_output(entry: os.DirEntry, kind: str) -> bool:
     return name in RUN_OUTPUTS
 
 
-def check_output_folder(out, flag: str = "--out", kind: str = "run") -> Path:
+def check_output_folder(out, flag: str = "--out", kind: str = "run", is_output=None,
+                        reason: str = "it would be replaced whole") -> Path:
     """The output folder ``out`` as a Path, or OutputError if it cannot be (re)written
-    whole (module docstring). ``kind`` ('run' or 'stability') says whose outputs a
-    folder may hold to be replaced. Nothing is created."""
+    whole (module docstring). ``kind`` ('run', 'stability', 'model') says whose outputs a
+    folder may hold to be replaced; another command's folder (a sweep's) passes
+    ``is_output``, a predicate of an `os.DirEntry`, and the ``reason`` a folder holding
+    anything else is left alone. Nothing is created."""
     if isinstance(out, bytes) or not isinstance(out, (str, os.PathLike)):
         raise OutputError(f"{flag}: expected a folder path, got {type(out).__name__}")
     text = os.fspath(out)
@@ -112,12 +115,13 @@ def check_output_folder(out, flag: str = "--out", kind: str = "run") -> Path:
             raise OutputError(f"{flag} {p}: exists and is not a folder")
         if p.is_dir():
             with os.scandir(p) as entries:
-                others = sorted(e.name for e in entries if not _is_output(e, kind))
+                others = sorted(e.name for e in entries
+                                if not (is_output(e) if is_output else _is_output(e, kind)))
             if others:
                 shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
                 raise OutputError(f"{flag} {p}: holds files that are not a {kind}'s outputs "
-                                  f"({shown}); it would be replaced whole, so it is left "
-                                  "alone: choose another folder or empty it")
+                                  f"({shown}); {reason}, so it is left alone: choose "
+                                  "another folder or empty it")
         anc = full.parent
         while not anc.exists():
             anc = anc.parent

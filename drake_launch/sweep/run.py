@@ -1,9 +1,15 @@
 """`run_sweep`: the driver of a sweep on a Dask cluster.
 
-1. Check the output folder: a fresh one gets ``sweep.json``; one that holds a sweep with
-   finished launches is resumed only when asked and only when its sweep hash is this
-   sweep's (one without any finished launch is started afresh). An advisory lock
-   (``sweep.lock``, `fcntl.flock`) keeps a second driver out of the same folder.
+1. Check the output folder (`check_sweep_folder`): absent, empty, or holding only a
+   sweep's files (``sweep.json``, ``sweep.lock``, ``results.parquet``, ``parts/``,
+   ``timeseries/``, a killed writer's temporary file); anything else (a user's file, a
+   run's outputs, a file in its place) is refused before anything is written. One that
+   holds a sweep with finished launches is resumed only when asked and only when its
+   sweep hash is this sweep's (one without any finished launch is started afresh). An
+   advisory lock (``sweep.lock``, `fcntl.flock`) keeps a second driver out of the same
+   folder. ``sweep.json`` is written once the cluster is reached; a call that fails
+   before it has kept a launch (the scheduler cannot be reached, an interrupt) removes
+   what it created (the folder itself, if it made it).
 2. Skip the launches that have a part file (finished before). If any are left, connect
    to the cluster: a `distributed.LocalCluster` of ``workers`` processes (one thread
    each, on 127.0.0.1, no dashboard), or an existing scheduler; its workers start
@@ -33,6 +39,9 @@ import contextlib
 import dataclasses
 import fcntl
 import logging
+import os
+import re
+import shutil
 import time
 from collections import Counter
 from pathlib import Path
@@ -40,7 +49,12 @@ from pathlib import Path
 import pyarrow.parquet as pq
 
 from drake_launch.errors import DrakeLaunchError, ScenarioError
-from drake_launch.output.write import atomic_write_bytes
+from drake_launch.output.write import (
+    OutputError,
+    atomic_write_bytes,
+    check_output_folder,
+    signals_held,
+)
 from drake_launch.sweep import table as tbl
 from drake_launch.sweep.definition import Sweep
 from drake_launch.sweep.worker import run_launch_task
@@ -93,6 +107,65 @@ def _folder_lock(out: Path):
         yield
     finally:
         f.close()
+
+
+_SWEEP_FILES = frozenset({tbl.MANIFEST, tbl.TABLE, "sweep.lock"})
+_SWEEP_FOLDERS = frozenset({tbl.PARTS, tbl.TIMESERIES})
+#: `atomic_write_bytes`'s temporary file of the manifest or the table (a killed driver's).
+_SWEEP_TMP = re.compile(r"^\.(sweep\.json|results\.parquet)\..+$")
+
+
+def _is_sweep_output(entry: os.DirEntry) -> bool:
+    if entry.is_symlink():
+        return False
+    if entry.is_dir():
+        return entry.name in _SWEEP_FOLDERS
+    return entry.is_file() and (entry.name in _SWEEP_FILES or bool(_SWEEP_TMP.match(entry.name)))
+
+
+def check_sweep_folder(out, flag: str = "--out") -> Path:
+    """``out`` as a Path if a sweep may write into it (module docstring, step 1), else
+    OutputError naming ``flag``; the checks of `output.write.check_output_folder` (not a
+    file, a symbolic link, the current folder or a root; a writable place). Nothing is
+    created."""
+    return check_output_folder(out, flag, kind="sweep", is_output=_is_sweep_output,
+                               reason="a sweep folder holds one sweep's files only")
+
+
+def _make_folder(out: Path, flag: str) -> list[Path]:
+    """Create ``out`` and its missing parents; the folders created, outermost first."""
+    missing = []
+    d = out
+    while not d.exists():
+        missing.append(d)
+        d = d.parent
+    created = []
+    try:
+        for d in reversed(missing):
+            d.mkdir()
+            created.append(d)
+    except OSError as exc:
+        _remove_created(created)
+        raise OutputError(f"{flag} {out}: cannot write there ({exc.strerror or exc})") from None
+    return created
+
+
+def _remove_created(created: list[Path]) -> None:
+    for d in reversed(created):
+        with contextlib.suppress(OSError):
+            d.rmdir()
+
+
+def _undo(out: Path, before: set[str]) -> None:
+    """Remove what this call added to ``out`` (it kept no launch)."""
+    with signals_held():
+        for name in set(os.listdir(out)) - before:
+            p = out / name
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
+                    p.unlink()
 
 
 def _check_folder(sweep: Sweep, out: Path, resume: bool) -> None:
@@ -159,58 +232,79 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
     t_start = time.perf_counter()
     if workers < 1:
         raise DrakeLaunchError("--workers: must be at least 1")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    with _folder_lock(out):
-        _check_folder(sweep, out, resume)
-        manifest = sweep.manifest()
-        tbl.write_manifest(out, manifest)
-        done = tbl.finished_ids(out)
-        known = {launch.launch_id for launch in sweep.launches}
-        if done - known:
-            raise DrakeLaunchError(f"{out}: {len(done - known)} part files of launches this "
-                                   "sweep does not have")
-        counts = _previous_counts(out, done)
-        todo = [launch for launch in sweep.launches if launch.launch_id not in done]
-        bar = None
-        if progress:
-            from tqdm import tqdm
+    out = check_sweep_folder(out)
+    created = _make_folder(out, "--out")
+    before = set(os.listdir(out))
+    kept = Counter()  # status -> launches this call kept
+    try:
+        with _folder_lock(out):
+            try:
+                return _run_locked(sweep, out, workers, scheduler, client, resume, progress,
+                                   t_start, kept)
+            except BaseException:
+                if not kept:
+                    _undo(out, before)
+                raise
+    except BaseException:
+        if not kept:
+            _remove_created(created)
+        raise
 
-            bar = tqdm(total=len(sweep.launches), initial=len(done), unit="launch",
-                       desc=sweep.name, dynamic_ncols=True, smoothing=0.1)
+
+def _run_locked(sweep, out, workers, scheduler, client, resume, progress, t_start,
+                kept: Counter) -> SweepReport:
+    """`run_sweep` in its checked, created and locked folder; ``kept`` counts the
+    launches kept."""
+    _check_folder(sweep, out, resume)
+    manifest = sweep.manifest()
+    done = tbl.finished_ids(out)
+    known = {launch.launch_id for launch in sweep.launches}
+    if done - known:
+        raise DrakeLaunchError(f"{out}: {len(done - known)} part files of launches this "
+                               "sweep does not have")
+    counts = _previous_counts(out, done)
+    todo = [launch for launch in sweep.launches if launch.launch_id not in done]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(sweep.launches), initial=len(done), unit="launch",
+                   desc=sweep.name, dynamic_ncols=True, smoothing=0.1)
+        bar.set_postfix_str(_not_ok(counts))
+
+    def record(launch, status, reason, summary=None, wall=None, worker=None,
+               finished=None, ts=None, cpu=None):
+        ts_file = None
+        if ts is not None:
+            ts_file = f"{tbl.TIMESERIES}/{launch.launch_id}.parquet"
+            atomic_write_bytes(out / ts_file, ts)
+        tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), status, reason,
+                                         summary, wall, worker, finished, ts_file, cpu))
+        counts[status] += 1
+        kept[status] += 1
+        if bar is not None:
+            bar.update(1)
             bar.set_postfix_str(_not_ok(counts))
 
-        def record(launch, status, reason, summary=None, wall=None, worker=None,
-                   finished=None, ts=None, cpu=None):
-            ts_file = None
-            if ts is not None:
-                ts_file = f"{tbl.TIMESERIES}/{launch.launch_id}.parquet"
-                atomic_write_bytes(out / ts_file, ts)
-            tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), status, reason,
-                                             summary, wall, worker, finished, ts_file, cpu))
-            counts[status] += 1
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix_str(_not_ok(counts))
-
-        try:
-            # The cluster starts first and its workers import Drake while the driver
-            # resolves the launches; nothing is submitted before all are resolved.
-            with _cluster(workers, scheduler, client, bool(todo)) as c:
-                jobs = []
-                for launch in todo:
-                    try:
-                        jobs.append((launch, sweep.scenario(launch)))
-                    except ScenarioError as exc:
-                        record(launch, "bad input", str(exc), finished=time.time())
-                _warn_steep_seas(jobs)
-                if jobs:
-                    _run_jobs(c, jobs, sweep.keep_timeseries, record)
-        finally:
-            if bar is not None:
-                bar.close()
-        table = tbl.assemble(out, manifest, [launch.launch_id for launch in sweep.launches])
-        path = tbl.write_table(out, table)
+    try:
+        # The cluster starts first and its workers import Drake while the driver
+        # resolves the launches; nothing is submitted before all are resolved.
+        with _cluster(workers, scheduler, client, bool(todo)) as c:
+            tbl.write_manifest(out, manifest)  # the cluster reached: the sweep starts
+            jobs = []
+            for launch in todo:
+                try:
+                    jobs.append((launch, sweep.scenario(launch)))
+                except ScenarioError as exc:
+                    record(launch, "bad input", str(exc), finished=time.time())
+            _warn_steep_seas(jobs)
+            if jobs:
+                _run_jobs(c, jobs, sweep.keep_timeseries, record)
+    finally:
+        if bar is not None:
+            bar.close()
+    table = tbl.assemble(out, manifest, [launch.launch_id for launch in sweep.launches])
+    path = tbl.write_table(out, table)
     return SweepReport(out=out, table=path, counts=dict(counts),
                        num_launches=len(sweep.launches), ran=len(todo), resumed=len(done),
                        wall_time=time.perf_counter() - t_start)
