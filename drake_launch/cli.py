@@ -484,20 +484,26 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_sweep_plot(args) -> int:
-    from drake_launch.output.write import atomic_write_bytes
+    import math
+
+    from drake_launch.output.write import check_files_folder, write_files
     from drake_launch.sweep.plots import DEFAULT_OUTCOME, default_limit, sweep_pngs
     from drake_launch.sweep.table import read_results
 
+    if args.limit is not None and not math.isfinite(args.limit):
+        raise DrakeLaunchError(f"--limit {args.limit}: expected a finite number (the "
+                               "outcome value drawn as the limit)")
+    if args.out is not None:
+        check_files_folder(args.out, "--out")  # before the plots are drawn
     df, manifest = read_results(args.sweep_dir)
     group = [g.strip() for g in args.group.split(",") if g.strip()] if args.group else None
     color = args.color or DEFAULT_OUTCOME
     limit = args.limit if args.limit is not None else default_limit(color)
     pngs = sweep_pngs(df, manifest, x=args.x, y=args.y, color=color,
-                      stat=args.stat, group=group, limit=limit)
+                      stat=args.stat, group=group, limit=limit, source=str(args.sweep_dir))
     out = args.out or args.sweep_dir
-    for name, data in pngs.items():
-        atomic_write_bytes(out / name, data)
-        print(f"  wrote {out / name}")
+    for path in write_files(out, pngs, "--out"):  # rendered first: a bad --out writes none
+        print(f"  wrote {path}")
     if not manifest.get("complete", True):
         print(f"  (an unfinished sweep: {len(df)} of {manifest.get('num_launches')} launches)")
     return 0

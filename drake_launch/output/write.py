@@ -286,6 +286,55 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
+def check_files_folder(folder, flag: str = "--out") -> Path:
+    """``folder`` as a Path if `write_files` can write into it as far as can be told
+    without writing (not a file, not under a file); else OutputError naming ``flag``."""
+    p = Path(folder)
+    try:
+        if p.exists() and not p.is_dir():
+            raise OutputError(f"{flag} {p}: exists and is not a folder")
+        anc = p
+        while not anc.exists():
+            anc = anc.parent
+        if not anc.is_dir():
+            raise OutputError(f"{flag} {p}: {anc} is not a folder")
+    except OSError as exc:
+        raise OutputError(f"{flag} {p}: cannot be used ({exc.strerror or exc})") from None
+    return p
+
+
+def write_files(folder, files: dict[str, bytes], flag: str = "--out") -> list[Path]:
+    """Write ``files`` (name -> bytes) into ``folder`` beside whatever it holds (created
+    with its parents if absent), each atomically; the paths written. OutputError naming
+    ``flag`` for a folder that is a file, lies under a file or cannot be written; then the
+    files this call wrote and the folders it created are removed."""
+    p = check_files_folder(folder, flag)
+    created: list[Path] = []
+    written: list[Path] = []
+    try:
+        missing = []
+        anc = p
+        while not anc.exists():
+            missing.append(anc)
+            anc = anc.parent
+        for d in reversed(missing):
+            d.mkdir()
+            created.append(d)
+        for name, data in files.items():
+            atomic_write_bytes(p / name, data)
+            written.append(p / name)
+    except OSError as exc:
+        with signals_held():
+            for w in written:
+                with contextlib.suppress(OSError):
+                    w.unlink()
+            for d in reversed(created):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+        raise OutputError(f"{flag} {p}: cannot write there ({exc.strerror or exc})") from None
+    return written
+
+
 def timeseries_csv(columns: dict) -> str:
     names = list(columns)
     data = np.column_stack([np.asarray(columns[n], float) for n in names])

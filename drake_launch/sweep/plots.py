@@ -284,18 +284,58 @@ def _file_part(name: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in name)
 
 
+def _shown(names) -> str:
+    names = list(names)
+    return ", ".join(names[:40]) + (" ..." if len(names) > 40 else "") if names else "none"
+
+
+def _need_column(df: pd.DataFrame, name: str, flag: str, params: list[str]) -> None:
+    """``name`` (given with ``flag``) is a numeric column of the table."""
+    if name not in df.columns:
+        raise DrakeLaunchError(f"{flag} {name}: no column '{name}' in the table; swept keys: "
+                               f"{_shown(params)}")
+    col = df[name]
+    if not (pd.api.types.is_numeric_dtype(col) or pd.api.types.is_bool_dtype(col)):
+        raise DrakeLaunchError(f"{flag} {name}: not a numeric column; the map's axes are "
+                               f"numeric keys, e.g. the swept keys: {_shown(params)}")
+
+
 def sweep_pngs(df: pd.DataFrame, manifest: dict, x: str | None = None, y: str | None = None,
                color: str = DEFAULT_OUTCOME, stat: str = "max", group: list[str] | None = None,
-               limit: float | None = None) -> dict[str, bytes]:
+               limit: float | None = None, source: str = "") -> dict[str, bytes]:
     """File name -> PNG bytes: ``operability_map_<color>.png`` (when two keys are
     available), ``exceedance_<color>.png``, ``parameters_<color>.png`` (when keys were
-    swept). x, y default to the first two swept keys."""
+    swept). x, y default to the first two swept keys. A bad argument is a
+    DrakeLaunchError naming its flag (``--x`` ...); ``source`` (the sweep folder) names
+    a table without an ok launch."""
     if stat not in STATS:
         raise DrakeLaunchError(f"--stat: '{stat}' is not one of: {', '.join(STATS)}")
+    if limit is not None and not (isinstance(limit, (int, float)) and np.isfinite(limit)):
+        raise DrakeLaunchError(f"--limit {limit}: expected a finite number (the outcome "
+                               "value drawn as the limit)")
     params = parameter_columns(df, manifest)
-    outcome_values(df, color)  # refuses an unknown column at once
+    status = df["status"].value_counts() if "status" in df.columns else pd.Series(dtype=int)
+    if not status.get("ok", 0):
+        counts = ", ".join(f"{n} {s}" for s, n in status.items()) or "no launches"
+        raise DrakeLaunchError(f"{source + ': ' if source else ''}no launch finished ok "
+                               f"({counts}): nothing to plot; the table's reason column "
+                               "says why")
+    for flag, key in (("--x", x), ("--y", y)):
+        if key is not None:
+            _need_column(df, key, flag, params)
+    if x is not None and x == y:
+        raise DrakeLaunchError(f"--y {y}: the same key as --x; the map needs two keys")
+    for g in group or []:
+        if g not in df.columns:
+            raise DrakeLaunchError(f"--group {g}: no column '{g}' in the table; swept keys: "
+                                   f"{_shown(params)}")
+    if color not in df.columns:
+        num = [c for c in df.columns if pd.api.types.is_numeric_dtype(df[c])
+               or pd.api.types.is_bool_dtype(df[c])]
+        raise DrakeLaunchError(f"--color {color}: no column '{color}' in the table; numeric "
+                               f"columns: {_shown(num)}")
     if not np.isfinite(outcome_values(df, color)).any():
-        raise DrakeLaunchError(f"no ok launch has a value of '{color}'")
+        raise DrakeLaunchError(f"--color {color}: no ok launch has a value of '{color}'")
     x = x or (params[0] if params else None)
     y = y or next((p for p in params if p != x), None)
     name = manifest.get("name", "")

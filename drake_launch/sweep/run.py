@@ -46,8 +46,6 @@ import time
 from collections import Counter
 from pathlib import Path
 
-import pyarrow.parquet as pq
-
 from drake_launch.errors import DrakeLaunchError, ScenarioError
 from drake_launch.output.write import (
     OutputError,
@@ -206,7 +204,8 @@ def _connect(workers: int, scheduler: str | None):
 def _previous_counts(out: Path, ids) -> Counter:
     c = Counter()
     for i in ids:
-        c[pq.read_table(tbl.part_path(out, i), columns=["status"]).column(0)[0].as_py()] += 1
+        part = tbl.read_parquet(tbl.part_path(out, i), "part file", columns=["status"])
+        c[part.column(0)[0].as_py()] += 1
     return c
 
 

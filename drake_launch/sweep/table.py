@@ -124,6 +124,16 @@ def params_flat(launch) -> dict:
     return out
 
 
+def read_parquet(path: Path, what: str = "table", **kw) -> pa.Table:
+    """`pyarrow.parquet.read_table`, a truncated or foreign file a DrakeLaunchError
+    naming it."""
+    try:
+        return pq.read_table(path, **kw)
+    except (pa.ArrowException, OSError) as exc:
+        text = " ".join(str(exc).split())[:200]
+        raise DrakeLaunchError(f"{path}: not a readable sweep {what} ({text})") from None
+
+
 def _parquet_bytes(table: pa.Table) -> bytes:
     buf = io.BytesIO()
     pq.write_table(table, buf)
@@ -200,7 +210,7 @@ def assemble(out: Path, manifest: dict, ids: list[str] | None = None) -> pa.Tabl
     order, columns as documented, the manifest in the schema metadata."""
     d = Path(out) / PARTS
     files = sorted(d.glob("*.parquet")) if ids is None else [part_path(out, i) for i in ids]
-    tables = [pq.read_table(f) for f in files]
+    tables = [read_parquet(f, "part file") for f in files]
     if not tables:
         raise DrakeLaunchError(f"{out}: no finished launches (no part files in {d})")
     t = pa.concat_tables(tables, promote_options="permissive")
@@ -217,11 +227,27 @@ def write_table(out: Path, table: pa.Table) -> Path:
     return path
 
 
+def _manifest(text, where) -> dict:
+    try:
+        m = json.loads(text)
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise DrakeLaunchError(f"{where}: not a sweep manifest (not JSON: {exc})") from None
+    if not isinstance(m, dict):
+        raise DrakeLaunchError(f"{where}: not a sweep manifest (a JSON object)")
+    return m
+
+
 def read_manifest(out: Path) -> dict | None:
+    """``sweep.json`` of ``out``; None if there is none, DrakeLaunchError if it is not
+    one (a truncated file)."""
     p = Path(out) / MANIFEST
     if not p.is_file():
         return None
-    return json.loads(p.read_text())
+    try:
+        text = p.read_bytes()
+    except OSError as exc:
+        raise DrakeLaunchError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    return _manifest(text, p)
 
 
 def read_results(out: str | Path):
@@ -233,11 +259,17 @@ def read_results(out: str | Path):
         DrakeLaunchError: ``out`` holds no sweep.
     """
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise DrakeLaunchError(f"{out}: is a file, not a sweep folder (the folder "
+                               "'drake-launch sweep' writes)")
     path = out / TABLE
     if path.is_file():
-        t = pq.read_table(path)
+        t = read_parquet(path)
         meta = (t.schema.metadata or {}).get(METADATA_KEY)
-        manifest = json.loads(meta) if meta else (read_manifest(out) or {})
+        manifest = (_manifest(meta, f"{path} (its metadata)") if meta
+                    else (read_manifest(out) or {}))
+        if "status" not in t.column_names:
+            raise DrakeLaunchError(f"{path}: not a sweep table (no status column)")
         manifest["complete"] = True
         return t.to_pandas(), manifest
     manifest = read_manifest(out)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -136,3 +137,73 @@ def test_read_results_needs_a_sweep_folder(tmp_path):
 
     with pytest.raises(DrakeLaunchError, match="not a sweep folder"):
         read_results(tmp_path)
+
+
+def _pngs(folder):
+    return sorted(p for p in folder.rglob("*.png"))
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--limit", "nan"], "--limit nan: expected a finite number"),
+    (["--limit", "inf"], "--limit inf: expected a finite number"),
+    (["--limit=-inf"], "--limit -inf: expected a finite number"),
+    (["--x", "nope"], "--x nope: no column 'nope' in the table; swept keys: "
+                      "waves.spectrum.hs, waves.spectrum.tp"),
+    (["--y", "nope"], "--y nope: no column 'nope'"),
+    (["--x", "worker"], "--x worker: not a numeric column"),
+    (["--x", "waves.spectrum.hs", "--y", "waves.spectrum.hs"], "--y waves.spectrum.hs: the "
+                                                               "same key as --x"),
+    (["--group", "waves.spectrum.hs,nope"], "--group nope: no column 'nope'"),
+    (["--color", "nope"], "--color nope: no column 'nope' in the table; numeric columns"),
+    (["--out", "{out}/results.parquet"], "--out {out}/results.parquet: exists and is not a "
+                                         "folder"),
+    (["--out", "/dev/null"], "--out /dev/null: exists and is not a folder"),
+    (["--out", "{out}/sweep.json/sub"], "--out {out}/sweep.json/sub: {out}/sweep.json is not "
+                                        "a folder"),
+    (["--out", "/proc/no_such_folder"], "--out /proc/no_such_folder: cannot write there"),
+])
+def test_sweep_plot_refuses_bad_flags_naming_them(fake_sweep, capsys, args, words):
+    """Exit 2 and one line naming the flag (was: an internal error for a bad --out, nan
+    or inf accepted as --limit, no flag named for --x, --y, --group, --color); no PNG
+    written anywhere."""
+    if "/proc" in args[-1] and not Path("/proc/self").is_dir():
+        pytest.skip("needs Linux's /proc")
+    _, out = fake_sweep
+    tbl.write_table(out, tbl.assemble(out, read_results(out)[1]))
+    args = [a.replace("{out}", str(out)) for a in args]
+    assert main(["sweep-plot", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and words.replace("{out}", str(out)) in err, err
+    assert _pngs(out.parent) == []
+
+
+def test_sweep_plot_of_a_damaged_or_foreign_folder_exits_2(fake_sweep, tmp_path, capsys):
+    _, out = fake_sweep
+    table = out / "results.parquet"
+    tbl.write_table(out, tbl.assemble(out, read_results(out)[1]))
+    table.write_bytes(table.read_bytes()[:100])  # truncated
+    assert main(["sweep-plot", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{table}: not a readable sweep table" in err and len(err.splitlines()) == 1
+    table.unlink()
+    (out / "sweep.json").write_text("{")  # truncated; the parts are read with it
+    assert main(["sweep-plot", str(out)]) == 2
+    assert f"{out / 'sweep.json'}: not a sweep manifest" in capsys.readouterr().err
+    (tmp_path / "afile").write_text("x")
+    assert main(["sweep-plot", str(tmp_path / "afile")]) == 2
+    assert "afile: is a file, not a sweep folder" in capsys.readouterr().err
+    assert _pngs(tmp_path) == []
+
+
+def test_sweep_plot_of_a_sweep_without_an_ok_launch_says_so(tmp_path, capsys):
+    path = write_sweep(tmp_path, "grid:\n  contact.friction: [0.03, 0.06]\n")
+    sw = load_sweep(path)
+    out = tmp_path / "out"
+    tbl.write_manifest(out, sw.manifest())
+    for launch in sw.launches:
+        tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), "bad input",
+                                         "refused", None, None, None, 0.0, None))
+    assert main(["sweep-plot", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{out}: no launch finished ok (2 bad input)" in err and len(err.splitlines()) == 1
+    assert _pngs(tmp_path) == []
