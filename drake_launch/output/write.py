@@ -83,10 +83,13 @@ def _is_output(entry: os.DirEntry, kind: str) -> bool:
     return name in RUN_OUTPUTS
 
 
-def check_output_folder(out, flag: str = "--out", kind: str = "run") -> Path:
+def check_output_folder(out, flag: str = "--out", kind: str = "run", is_output=None,
+                        reason: str = "it would be replaced whole") -> Path:
     """The output folder ``out`` as a Path, or OutputError if it cannot be (re)written
-    whole (module docstring). ``kind`` ('run' or 'stability') says whose outputs a
-    folder may hold to be replaced. Nothing is created."""
+    whole (module docstring). ``kind`` ('run', 'stability', 'model') says whose outputs a
+    folder may hold to be replaced; another command's folder (a sweep's) passes
+    ``is_output``, a predicate of an `os.DirEntry`, and the ``reason`` a folder holding
+    anything else is left alone. Nothing is created."""
     if isinstance(out, bytes) or not isinstance(out, (str, os.PathLike)):
         raise OutputError(f"{flag}: expected a folder path, got {type(out).__name__}")
     text = os.fspath(out)
@@ -112,12 +115,13 @@ def check_output_folder(out, flag: str = "--out", kind: str = "run") -> Path:
             raise OutputError(f"{flag} {p}: exists and is not a folder")
         if p.is_dir():
             with os.scandir(p) as entries:
-                others = sorted(e.name for e in entries if not _is_output(e, kind))
+                others = sorted(e.name for e in entries
+                                if not (is_output(e) if is_output else _is_output(e, kind)))
             if others:
                 shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
                 raise OutputError(f"{flag} {p}: holds files that are not a {kind}'s outputs "
-                                  f"({shown}); it would be replaced whole, so it is left "
-                                  "alone: choose another folder or empty it")
+                                  f"({shown}); {reason}, so it is left alone: choose "
+                                  "another folder or empty it")
         anc = full.parent
         while not anc.exists():
             anc = anc.parent
@@ -280,6 +284,55 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def check_files_folder(folder, flag: str = "--out") -> Path:
+    """``folder`` as a Path if `write_files` can write into it as far as can be told
+    without writing (not a file, not under a file); else OutputError naming ``flag``."""
+    p = Path(folder)
+    try:
+        if p.exists() and not p.is_dir():
+            raise OutputError(f"{flag} {p}: exists and is not a folder")
+        anc = p
+        while not anc.exists():
+            anc = anc.parent
+        if not anc.is_dir():
+            raise OutputError(f"{flag} {p}: {anc} is not a folder")
+    except OSError as exc:
+        raise OutputError(f"{flag} {p}: cannot be used ({exc.strerror or exc})") from None
+    return p
+
+
+def write_files(folder, files: dict[str, bytes], flag: str = "--out") -> list[Path]:
+    """Write ``files`` (name -> bytes) into ``folder`` beside whatever it holds (created
+    with its parents if absent), each atomically; the paths written. OutputError naming
+    ``flag`` for a folder that is a file, lies under a file or cannot be written; then the
+    files this call wrote and the folders it created are removed."""
+    p = check_files_folder(folder, flag)
+    created: list[Path] = []
+    written: list[Path] = []
+    try:
+        missing = []
+        anc = p
+        while not anc.exists():
+            missing.append(anc)
+            anc = anc.parent
+        for d in reversed(missing):
+            d.mkdir()
+            created.append(d)
+        for name, data in files.items():
+            atomic_write_bytes(p / name, data)
+            written.append(p / name)
+    except OSError as exc:
+        with signals_held():
+            for w in written:
+                with contextlib.suppress(OSError):
+                    w.unlink()
+            for d in reversed(created):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+        raise OutputError(f"{flag} {p}: cannot write there ({exc.strerror or exc})") from None
+    return written
 
 
 def timeseries_csv(columns: dict) -> str:
