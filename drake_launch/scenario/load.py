@@ -100,6 +100,21 @@ def _refuse_tag(loader, tag_suffix, node):
         node.start_mark)
 
 
+# YAML 1.1 reads 1:30 as the base-60 number 90 (a time typed as minutes:seconds would be
+# taken in seconds without a word); YAML 1.2, pydrake's and most tools', reads it as text.
+# The resolvers below are PyYAML's int and float ones without their base-60 forms, so
+# such a value is text and is refused where a number is expected.
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT, _FLOAT)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    _INT, re.compile(r"""^(?:[-+]?0b[0-1_]+|[-+]?0[0-7_]+|[-+]?(?:0|[1-9][0-9_]*)
+                     |[-+]?0x[0-9a-fA-F_]+)$""", re.X), list("-+0123456789"))
+_Loader.add_implicit_resolver(
+    _FLOAT, re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+][0-9]+)?
+                       |\.[0-9_]+(?:[eE][-+][0-9]+)?|[-+]?\.(?:inf|Inf|INF)
+                       |\.(?:nan|NaN|NAN))$""", re.X), list("-+0123456789."))
 _Loader.add_multi_constructor("!", _refuse_tag)
 _Loader.add_multi_constructor("tag:", _refuse_tag)
 
@@ -231,7 +246,8 @@ def read_scenario_text(path: Path, kind: str = "scenario") -> str:
     try:
         if not path.is_file():
             what = (f"is a folder, not a {kind} file" if path.is_dir()
-                    else f"{kind} file not found")
+                    else f"is not a regular file (a device or a pipe), not a {kind} file"
+                    if path.exists() else f"{kind} file not found")
             raise ScenarioError(src, "<file>", what)
         size = path.stat().st_size
         if size > MAX_SCENARIO_BYTES:
@@ -362,15 +378,15 @@ def _check_number(kind, value, key, source, meta):
     """The number ``value`` as a Python int or float, checked against ``meta``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ScenarioError(source, key, f"expected a number, got {short_repr(value)}")
+    lo, hi = meta.get("range", (-math.inf, math.inf))
+    ranged = math.isfinite(lo) or math.isfinite(hi)
+    allowed = f"; allowed range {_describe_range(meta)}" if ranged else ""
     try:
         v = float(value)
     except (OverflowError, ValueError):  # e.g. an int beyond the float range
-        raise ScenarioError(source, key, f"{short_repr(value)} is not a finite number") \
-            from None
+        raise ScenarioError(source, key, f"{short_repr(value)} is not a finite "
+                            f"number{allowed}") from None
     if math.isnan(v) or (math.isinf(v) and meta.get("finite", True)):
-        lo, hi = meta.get("range", (-math.inf, math.inf))
-        ranged = math.isfinite(lo) or math.isfinite(hi)
-        allowed = f"; allowed range {_describe_range(meta)}" if ranged else ""
         raise ScenarioError(source, key, f"value {v!r} is not a finite number{allowed}")
     if kind == "int":
         if not v.is_integer():
@@ -552,6 +568,12 @@ def check_consistency(s: Scenario, source: str = ""):
     validate_occupants(s, source)
     _check_bodies(s, source)
     _check_spectrum_grid(s, source)
+    depth = s.environment.water_depth
+    if depth is not None and depth <= s.ship.draught:
+        raise ScenarioError(source, "environment.water_depth",
+                            f"{depth:g} m is not more than ship.draught = {s.ship.draught:g} m: "
+                            "the ship would stand on the sea floor; allowed above "
+                            f"{s.ship.draught:g} m, or null (deep water)")
     if s.effects.waves and s.waves.sea in ("table", "record"):
         key = f"waves.{s.waves.sea}"
         if not getattr(s.waves, s.waves.sea):

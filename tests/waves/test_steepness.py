@@ -56,9 +56,10 @@ def test_a_regular_wave_steeper_than_breaking_is_refused_naming_the_key_and_the_
     # Finite depth lowers the limit (3 m of water: 2.04 m, not 3.55 m).
     H3 = _miche(T, 3.0)
     assert H3 < 0.6 * H_max
-    check_sea_steepness(_regular(0.99 * H3, T, "environment.water_depth=3.0"))
+    check_sea_steepness(_regular(0.99 * H3, T, "environment.water_depth=3.0", "ship.draught=2.5"))
     with pytest.raises(ScenarioError, match=f"at most {H3:.3g} m"):
-        check_sea_steepness(_regular(1.01 * H3, T, "environment.water_depth=3.0"))
+        check_sea_steepness(_regular(1.01 * H3, T, "environment.water_depth=3.0",
+                                     "ship.draught=2.5"))
 
 
 def test_a_sea_steeper_than_observed_seas_is_warned_of_not_refused():
