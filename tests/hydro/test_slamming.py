@@ -22,8 +22,9 @@ A_ISO = 43626.0  # isotropic translational added mass at the reference wetted ar
 
 
 def drop_scenario():
-    # Rotation is frozen by a huge inertia and the added mass is isotropic in translation,
-    # so the box falls straight at a fixed heel: a one-degree-of-freedom problem.
+    # Rotation is frozen by a huge inertia (fixture `rotation_frozen_by_inertia`) and the
+    # added mass is isotropic in translation, so the box falls straight at a fixed heel: a
+    # one-degree-of-freedom problem.
     s = make_scenario(
         "ramp.lock_angle_deg=20", "effects.contact=false", "effects.drag=false",
         "initial.module.placement=pose", "module.center_of_mass=[6.15, 0.0, 1.25]",
@@ -51,6 +52,7 @@ def wedge_geometry(d, L, B):
         + 4 * d / math.sin(2 * PHI)
 
 
+@pytest.mark.usefixtures("rotation_frozen_by_inertia")
 def test_drop_matches_the_momentum_solution():
     s = drop_scenario()
     m, env = s.module, s.environment

@@ -10,7 +10,6 @@ import math
 import numpy as np
 import pytest
 
-from drake_launch.diagram import inputs
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.geometry.hull import make_box_hull
 from drake_launch.geometry.panels import PanelSet, place, wetted_area_rates
@@ -62,13 +61,11 @@ PHI = math.radians(8.0)  # bow-down pitch of the dropped box
 W0 = -3.0
 
 
-def bow_drop_scenario(monkeypatch):
+def bow_drop_scenario():
     """The module box dropped bow (leading end, +x_M) first at 8° of pitch, its rotation
-    frozen, with an added mass that is central about the wetted-area centroid C0 of the
-    floating state: isotropic in translation (a), no rotational part there. The freezing
-    is an inertia of 1e12 kg m² that no body inside the hull can have: the input check
-    that refuses it to a user is off for this test device."""
-    monkeypatch.setattr(inputs, "check_mass_properties", lambda *a, **k: None)
+    frozen (fixture `rotation_frozen_by_inertia`), with an added mass that is central
+    about the wetted-area centroid C0 of the floating state: isotropic in translation
+    (a), no rotational part there."""
     s = make_scenario(
         "ramp.lock_angle_deg=20", "effects.contact=false", "effects.drag=false",
         "initial.module.placement=pose", "module.center_of_mass=[6.15, 0.0, 1.25]",
@@ -90,14 +87,15 @@ def bow_drop_scenario(monkeypatch):
     return s
 
 
-def test_slamming_acts_where_the_wetted_area_grows(monkeypatch):
+@pytest.mark.usefixtures("rotation_frozen_by_inertia")
+def test_slamming_acts_where_the_wetted_area_grows():
     """While the bow enters, the new wetted area lies on three lines, by hand: the cut
     across the bottom at d/sin φ from the bow edge (rate B ḋ/sin φ), the cut across the
     bow's end wall at d/cos φ up (B ḋ/cos φ), and the hypotenuses of the two wetted
     triangles on the side walls (d ḋ/(sin φ cos φ) each, at their midpoints). The slamming
     force must act at their rate-weighted centroid G: its moment about the module's origin
     is p_MoG × F."""
-    s = bow_drop_scenario(monkeypatch)
+    s = bow_drop_scenario()
     ld = make_launch_diagram(s)
     run_launch(launch=ld)
     recorder, slam = ld.systems["recorder"], ld.systems["slamming"]
