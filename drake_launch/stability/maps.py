@@ -204,7 +204,8 @@ def map_pngs(rows: list[dict], scenario_name: str) -> dict[str, bytes]:
         ax.set_title(f"Ramp stability map ({scenario_name}): {where}")
         ax.set_xlabel("hinge height above still water [m]")
         ax.set_ylabel("pontoon volume [m³]")
-        ax.legend(loc="upper left", fontsize=8, framealpha=0.8)
+        if ax.get_legend_handles_labels()[0]:  # no marks (every point plainly stable): none
+            ax.legend(loc="upper left", fontsize=8, framealpha=0.8)
         fig.tight_layout()
         key = "ramp_alone" if st is None else f"station_{st:g}m"
         out[f"stability_map_{key}.png"] = png_bytes(fig)

@@ -204,7 +204,10 @@ def test_a_failed_map_point_is_counted_and_marked_apart_from_no_equilibrium():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # e.g. Matplotlib ignoring a marker's edge colour
         png = map_pngs(rows, "test")["stability_map_ramp_alone.png"]
-    assert png.startswith(b"\x89PNG")
+        # Every point plainly stable: no marks, no legend (nor Matplotlib's warning of one
+        # without entries).
+        plain = map_pngs([rows[1]], "test")["stability_map_ramp_alone.png"]
+    assert png.startswith(b"\x89PNG") and plain.startswith(b"\x89PNG")
 
 
 def test_a_map_counts_the_bem_solves_its_points_need(tmp_path, monkeypatch):
