@@ -109,6 +109,28 @@ def _state_kernel(t, x, xd, xdd, R_WS0, p_R0, U, p_SR):
     return R, p_R - r, V, A
 
 
+def _warn_direction_gap(rao: RaoTable, rel_deg: np.ndarray, amplitude: np.ndarray) -> None:
+    """Warn (RaoRangeWarning) when more than 1 % of the sea's variance (Σ a²/2) comes at
+    relative directions ``rel_deg`` that fall in a gap of the RAO table wider than
+    `RAO_MAX_DIRECTION_GAP_DEG` (e.g. a table of one direction, used for every wave)."""
+    import warnings
+
+    from drake_launch.ship.rao import RAO_MAX_DIRECTION_GAP_DEG, RaoRangeWarning
+
+    gap = rao.direction_gap(rel_deg)
+    wide = gap > RAO_MAX_DIRECTION_GAP_DEG + 1e-9
+    var = amplitude * amplitude
+    if var.sum() > 0.0 and var[wide].sum() > 0.01 * var.sum():
+        i = int(np.flatnonzero(wide)[np.argmax(var[wide])])
+        dirs = ", ".join(f"{d:g}" for d in rao.directions)
+        warnings.warn(RaoRangeWarning(
+            f"ship.rao_table {rao.source}: {100 * var[wide].sum() / var.sum():.0f} % of the "
+            f"sea's variance meets the ship at directions the table does not resolve (e.g. "
+            f"{np.mod(rel_deg[i], 360.0):g} deg from the bow, in a gap of {gap[i]:g} deg "
+            f"between its directions {dirs} deg; more than {RAO_MAX_DIRECTION_GAP_DEG:g} deg "
+            "apart): the RAOs there are interpolated across it"), stacklevel=3)
+
+
 class ShipState(NamedTuple):
     """The ship frame S at one instant, all in W."""
 
@@ -138,6 +160,7 @@ class ShipMotion:
         self.we = field.omega - (field.kx * self.U[0] + field.ky * self.U[1])
         self.psi = field.kx * self.p_R0[0] + field.ky * self.p_R0[1] + field.phase
         rel = np.degrees(field.direction) - 180.0
+        _warn_direction_gap(rao, rel, field.amplitude)
         Te = 2 * math.pi / np.maximum(np.abs(self.we), 1e-9)
         H = rao(Te, rel) * O_TO_S  # (n, 6) in S axes
         # A ship overtaking a component (ω_e < 0) meets ζ = a cos(|ω_e| t + ψ): the table's

@@ -47,6 +47,19 @@ class RaoTable:
     H: np.ndarray
     source: str = ""
 
+    def direction_gap(self, direction_deg) -> np.ndarray:
+        """(n,) widths [deg] of the gaps between the table's directions (periodic) that
+        propagation directions (n,) [deg] fall in: what `__call__` interpolates across
+        (360 for a table of one direction, used for every wave); 0 on a table direction
+        (within 1e-6 deg: nothing is interpolated)."""
+        b = np.mod(np.atleast_1d(np.asarray(direction_deg, float)), 360.0)
+        d = self.directions
+        dd = np.concatenate([d, [d[0] + 360.0]])
+        b = np.where(b < d[0], b + 360.0, b)
+        i = np.clip(np.searchsorted(dd, b, side="right") - 1, 0, len(dd) - 2)
+        on = np.minimum(b - dd[i], dd[i + 1] - b) < 1e-6
+        return np.where(on, 0.0, dd[i + 1] - dd[i])
+
     def __call__(self, period, direction_deg) -> np.ndarray:
         """(n, 6) complex RAOs at periods (n,) [s] and propagation directions (n,) [deg]."""
         T = np.clip(np.atleast_1d(np.asarray(period, float)), self.periods[0], self.periods[-1])
@@ -68,6 +81,15 @@ class RaoTable:
         H10, H11 = HH[i + 1, j], HH[i + 1, j + 1]
         return ((1 - wb)[:, None] * ((1 - wt)[:, None] * H00 + wt[:, None] * H01)
                 + wb[:, None] * ((1 - wt)[:, None] * H10 + wt[:, None] * H11))
+
+
+#: Widest gap between an RAO table's directions [deg] across which a wave's RAO is
+#: interpolated without a warning (a table every 15-30 deg is usual).
+RAO_MAX_DIRECTION_GAP_DEG = 90.0
+
+
+class RaoRangeWarning(UserWarning):
+    """Waves met at directions the RAO table does not resolve."""
 
 
 #: Limits of an RAO table's values. Displacement RAOs of a ship are about 1 m/m at long

@@ -159,3 +159,36 @@ def test_symmetric_extension(tmp_path):
     h = tab([9.0], [180.0])[0]
     np.testing.assert_allclose(h[2], expected("heave", 180, 9.0))
     np.testing.assert_allclose(h[4], expected("pitch", 180, 9.0) * math.pi / 180)
+
+
+def _one_direction_table(tmp_path, direction):
+    cols = ["direction_deg", "period_s"] + [f"{d}_{k}" for d in
+                                           ("surge", "sway", "heave", "roll", "pitch", "yaw")
+                                           for k in ("amp", "phase_deg")]
+    rows = [[direction, T] + [0.5, 0.0] * 6 for T in (5.0, 10.0)]
+    p = tmp_path / "rao.csv"
+    p.write_text(",".join(cols) + "\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
+    return read_rao_table(p)
+
+
+def test_waves_between_rao_directions_far_apart_are_warned_of(tmp_path):
+    """A table of one direction (90 deg, mirrored to 270) has gaps of 180 deg, by hand:
+    head seas (180 deg from the bow) fall in one, and the warning says so; the shipped
+    box-ship table (every 15 deg) resolves every direction and gives none."""
+    import warnings
+
+    from drake_launch.ship.motion import _warn_direction_gap
+    from drake_launch.ship.rao import RaoRangeWarning
+    from tests.conftest import REPO
+
+    one = _one_direction_table(tmp_path, 90.0)
+    assert one.directions.tolist() == [90.0, 270.0]
+    assert one.direction_gap([180.0, 0.0, 90.0, -90.0]).tolist() == [180.0, 180.0, 0.0, 0.0]
+    with pytest.warns(RaoRangeWarning, match=r"100 % of the sea's variance.*180 deg from "
+                                             r"the bow, in a gap of 180 deg"):
+        _warn_direction_gap(one, np.array([180.0, 170.0]), np.array([1.0, 0.5]))
+    box = read_rao_table(REPO / "scenarios" / "rao" / "box_ship_150m.csv")
+    assert np.max(np.diff(box.directions)) <= 30.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RaoRangeWarning)
+        _warn_direction_gap(box, np.linspace(-180.0, 180.0, 73), np.ones(73))
