@@ -111,6 +111,9 @@ _SWEEP_FILES = frozenset({tbl.MANIFEST, tbl.TABLE, "sweep.lock"})
 _SWEEP_FOLDERS = frozenset({tbl.PARTS, tbl.TIMESERIES})
 #: `atomic_write_bytes`'s temporary file of the manifest or the table (a killed driver's).
 _SWEEP_TMP = re.compile(r"^\.(sweep\.json|results\.parquet)\..+$")
+#: The figures `drake-launch sweep-plot` writes into the sweep's folder by default
+#: (`sweep.plots.sweep_pngs`): a sweep plotted before it is resumed is still a sweep's.
+_SWEEP_PLOTS = re.compile(r"^(operability_map|exceedance|parameters)_.+\.png$")
 
 
 def _is_sweep_output(entry: os.DirEntry) -> bool:
@@ -118,7 +121,8 @@ def _is_sweep_output(entry: os.DirEntry) -> bool:
         return False
     if entry.is_dir():
         return entry.name in _SWEEP_FOLDERS
-    return entry.is_file() and (entry.name in _SWEEP_FILES or bool(_SWEEP_TMP.match(entry.name)))
+    return entry.is_file() and (entry.name in _SWEEP_FILES or bool(_SWEEP_TMP.match(entry.name))
+                                or bool(_SWEEP_PLOTS.match(entry.name)))
 
 
 def check_sweep_folder(out, flag: str = "--out") -> Path:

@@ -75,7 +75,7 @@ def test_an_unreachable_scheduler_leaves_nothing_behind(tmp_path, capsys, existi
 def test_a_finished_sweeps_folder_is_resumed(tmp_path, capsys):
     """Every launch kept: --resume needs no cluster (an unreachable scheduler is not
     reached) and assembles the table again; a killed writer's temporary file of the table
-    does not make the folder foreign."""
+    does not make the folder foreign, nor do the figures sweep-plot wrote into it."""
     path = write_sweep(tmp_path, BODY)
     sw = load_sweep(path)
     out = tmp_path / "out"
@@ -85,6 +85,10 @@ def test_a_finished_sweeps_folder_is_resumed(tmp_path, capsys):
                                          "refused", None, None, None, 0.0, None))
     (out / ".results.parquet.k2j4x_").write_bytes(b"half")
     (out / "sweep.lock").write_text("")
+    for png in ("operability_map_occupants.governing.ratio.png",
+                "exceedance_occupants.governing.ratio.png",
+                "parameters_occupants.governing.ratio.png"):
+        (out / png).write_bytes(b"\x89PNG")
     assert main(["sweep", str(path), "--out", str(out), "--no-progress", "--resume",
                  "--scheduler", NOWHERE]) == 0, capsys.readouterr().err
     df, manifest = read_results(out)
