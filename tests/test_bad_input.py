@@ -263,10 +263,11 @@ TABLES = [  # wave component tables, elevation records, RAO tables
          {"s.yaml": _waves("record", "missing.csv")}),
     table_case("NaN period", COMPONENTS + "1.0,nan,0,0\n", ["line 2", "'period_s'",
                                                              "not a finite"]),
-    table_case("both period and frequency", "amplitude_m,period_s,frequency_hz,phase_deg,"
-               "direction_deg\n1,8,0.2,0,0\n", ["period_s, frequency_hz", "give one of"]),
+    table_case("period and frequency that disagree", "amplitude_m,period_s,frequency_hz,"
+               "phase_deg,direction_deg\n1,8,0.125,0,0\n1,8,0.2,0,0\n",
+               ["line 3", "period_s = 8 and frequency_hz = 0.2 disagree", "periods 8 s and 5 s"]),
     table_case("a misspelt column", "amplitude_m,period_s,phase_deg,direction_deg,"
-               "drection_deg\n1,8,0,0,0\n", ["unknown columns drection_deg", "allowed:"]),
+               "drection_deg\n1,8,0,0,0\n", ["'drection_deg'", "'direction_deg' misspelt"]),
     table_case("a component steeper than breaking", COMPONENTS + "3.0,1.0,0,0\n",
                ["amplitude 3 m at period 1 s", "Miche's breaking limit", "0.222 m"]),
     table_case("negative amplitude", COMPONENTS + "-1.0,8,0,0\n",

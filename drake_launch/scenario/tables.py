@@ -148,10 +148,28 @@ def read_numeric_table(path, key: str, what: str, columns, min_rows: int = 1):
     return p, list(header), dict(values), lines
 
 
-def require_columns(p, key: str, what: str, header, needed, one_of=()):
+class TableColumnsWarning(UserWarning):
+    """A table's columns that no reader uses (a note, a unit), ignored."""
+
+
+#: A column's values as periods [s], for the columns that say the same thing as period_s.
+_AS_PERIOD = {"period_s": lambda v: v, "frequency_hz": lambda v: 1.0 / v,
+              "frequency_rad_s": lambda v: 2 * np.pi / v}
+
+
+def require_columns(p, key: str, what: str, header, needed, one_of=(), values=None,
+                    lines=None):
     """Raise naming the missing columns unless ``header`` has all ``needed`` and, if
-    ``one_of`` is given, exactly one of them; raise naming any other column (a misspelt
-    column would otherwise be ignored); return the one of ``one_of`` present."""
+    ``one_of`` is given, one of them; return the first of ``one_of`` present.
+
+    Several of ``one_of`` (period and frequency columns, `_AS_PERIOD`) are allowed when
+    they agree on every row (relative 1e-6; ``values`` and ``lines`` from
+    `read_numeric_table`), else refused naming the line. A column no reader knows is
+    refused when it is close to a known name (difflib, ratio >= 0.8: a misspelt column
+    would be ignored), else ignored with a TableColumnsWarning (a note, a unit column)."""
+    import difflib
+    import warnings
+
     missing = [c for c in needed if c not in header]
     present = [c for c in one_of if c in header]
     if one_of and not present:
@@ -160,12 +178,31 @@ def require_columns(p, key: str, what: str, header, needed, one_of=()):
         raise ScenarioError(str(p), key, f"the {what} lacks the columns "
                             f"{', '.join(missing)}; found: {', '.join(header) or 'none'}")
     if len(present) > 1:
-        raise ScenarioError(str(p), key, f"the {what} has the columns {', '.join(present)}: "
-                            f"give one of {', '.join(one_of)}, which say the same thing")
-    unknown = [c for c in header if c not in needed and c not in one_of]
+        if values is None or not all(c in _AS_PERIOD for c in present):
+            raise ScenarioError(str(p), key, f"the {what} has the columns "
+                                f"{', '.join(present)}: give one of {', '.join(one_of)}")
+        T0 = _AS_PERIOD[present[0]](values[present[0]])
+        for c in present[1:]:
+            with np.errstate(divide="ignore"):
+                T = _AS_PERIOD[c](values[c])
+            bad = np.flatnonzero(~(np.abs(T - T0) <= 1e-6 * np.abs(T0)))
+            if bad.size:
+                i = int(bad[0])
+                raise ScenarioError(str(p), key, f"line {int(lines[i])}: {present[0]} = "
+                                    f"{values[present[0]][i]:.6g} and {c} = {values[c][i]:.6g} "
+                                    f"disagree (periods {T0[i]:.6g} s and {T[i]:.6g} s); "
+                                    "give one of them, or make them agree")
+    known = (*needed, *one_of)
+    unknown = [c for c in header if c not in known]
+    for c in unknown:
+        close = difflib.get_close_matches(c, known, n=1, cutoff=0.8)
+        if close:
+            raise ScenarioError(str(p), key, f"the {what} has the column {c!r}: is it "
+                                f"{close[0]!r} misspelt? known columns: {', '.join(known)}")
     if unknown:
-        raise ScenarioError(str(p), key, f"the {what} has unknown columns "
-                            f"{', '.join(unknown)}; allowed: {', '.join((*needed, *one_of))}")
+        warnings.warn(TableColumnsWarning(
+            f"{p}: the {what} ({key}) has columns no reader uses, ignored: "
+            f"{', '.join(unknown)}"), stacklevel=1)  # one location: shown once
     return present[0] if present else None
 
 

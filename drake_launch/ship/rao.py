@@ -114,7 +114,7 @@ def read_rao_table(path, key: str = "ship.rao_table") -> RaoTable:
     p, header, v, lines = read_numeric_table(
         path, key, what, ("direction_deg", *per_cols, *amp_cols, *ph_cols))
     per = require_columns(p, key, what, header, ("direction_deg", *amp_cols, *ph_cols),
-                          one_of=per_cols)
+                          one_of=per_cols, values=v, lines=lines)
     check_range(p, key, what, lines, "direction_deg", v["direction_deg"], -360.0, 360.0,
                 "a direction in degrees", unit="deg")
     if per == "period_s":

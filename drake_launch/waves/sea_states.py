@@ -123,7 +123,7 @@ def table_components(path, key="waves.table"):
         path, key, what, ("amplitude_m", "period_s", "frequency_hz", "phase_deg",
                           "direction_deg"))
     per = require_columns(p, key, what, header, ("amplitude_m", "phase_deg", "direction_deg"),
-                          one_of=("period_s", "frequency_hz"))
+                          one_of=("period_s", "frequency_hz"), values=v, lines=lines)
     if lines.size > TABLE_MAX_ROWS:
         raise ScenarioError(str(p), key, f"{lines.size} components; at most {TABLE_MAX_ROWS} "
                             "(waves.spectrum.components' limit: the cost is linear in them)")

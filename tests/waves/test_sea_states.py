@@ -94,6 +94,19 @@ def test_component_table(tmp_path):
         sea_states.table_components(bad)
 
 
+def test_a_table_from_another_tool_with_agreeing_periods_and_a_note_column(tmp_path):
+    """Period and frequency columns that agree are both allowed (the period is read);
+    a column no reader knows that is no misspelling is ignored with a warning naming it."""
+    from drake_launch.scenario.tables import TableColumnsWarning
+
+    p = tmp_path / "sea.csv"
+    p.write_text("amplitude_m,period_s,frequency_hz,phase_deg,direction_deg,note\n"
+                 "0.5,8,0.125,30,0,peak\n0.2,5,0.2,-45,90,tail\n")
+    with pytest.warns(TableColumnsWarning, match=r"sea\.csv.*ignored: note"):
+        a, w, _, _ = sea_states.table_components(p)
+    np.testing.assert_allclose(w, [2 * math.pi / 8, 2 * math.pi / 5])
+
+
 def test_elevation_record_is_reproduced_at_the_origin(tmp_path, rng):
     t = np.arange(0.0, 600.0, 0.5)
     # A record made of three harmonics of the record length plus noise-free mean 0.1 m.
