@@ -192,6 +192,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: The module stations of a stability map when --stations is not given (with a module).
+DEFAULT_STATIONS = "none,0.5,3,6"
+
+
 def _add_stability_parser(sub):
     st = sub.add_parser(
         "stability", help="ramp equilibrium, linearisation, modes; stability maps",
@@ -222,9 +226,9 @@ def _add_stability_parser(sub):
     st.add_argument("--hinge-heights", default="4:10:0.5", metavar="A:B:STEP|LIST",
                     help="hinge heights of the map [m] (default 4:10:0.5); every axis: "
                          "finite values, step > 0, at most 200 values, 5000 points per map")
-    st.add_argument("--stations", default="none,0.5,3,6", metavar="LIST",
+    st.add_argument("--stations", default=None, metavar="LIST",
                     help="module stations of the map [m], 'none' = ramp alone "
-                         "(default none,0.5,3,6)")
+                         f"(default {DEFAULT_STATIONS}; none with module.present false)")
     st.add_argument("--pontoon-volumes", default="30:70:10", metavar="A:B:STEP|LIST",
                     help="pontoon volumes of the map [m^3] (default 30:70:10)")
     st.add_argument("--workers", type=int, default=2,
@@ -252,6 +256,8 @@ def _map_axes(args, s):
 
     hs = axis("--hinge-heights", args.hinge_heights)
     vols = axis("--pontoon-volumes", args.pontoon_volumes)
+    if args.stations is None:
+        args.stations = DEFAULT_STATIONS if s.module.present else "none"
     items = [x.strip() for x in args.stations.split(",") if x.strip()]
     if not items or len(items) > MAX_AXIS_VALUES:
         raise DrakeLaunchError(f"--stations: {len(items)} values; 1 to {MAX_AXIS_VALUES}")

@@ -28,7 +28,7 @@ from drake_launch.geometry.hull import (
     face_cost_text,
     load_hull_mesh,
 )
-from drake_launch.scenario.load import one_line
+from drake_launch.scenario.load import field_meta, one_line
 from drake_launch.scenario.schema import Scenario
 from drake_launch.ship.rao import read_rao_table
 from drake_launch.waves import sea_states
@@ -51,10 +51,16 @@ def _stated_size(s: Scenario, name: str):
 
 
 #: Mean density of a floating body over the volume inside its closed hull [kg/m³]: from
-#: an air tank or a lightly built module (tens) to solid steel (7,850). Outside it the mass
-#: is in other units (tonnes typed as kg gives 0.25 kg/m³ for the paper's module) or the
-#: hull is.
-MEAN_DENSITY_RANGE = (10.0, 8000.0)
+#: an inflatable pontoon (6-10) to solid steel (7,850). Outside it the mass is in other
+#: units (tonnes typed as kg gives 0.25 kg/m³ for the paper's module, at most about 1 for
+#: any of these bodies) or the hull is.
+MEAN_DENSITY_RANGE = (2.0, 8000.0)
+
+
+def box_vertices(lo, size) -> np.ndarray:
+    """(8, 3) corners of the box from ``lo`` (3,) with edges ``size`` (3,) [m]."""
+    unit = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)], float)
+    return np.asarray(lo, float) + np.asarray(size, float) * unit
 
 
 def check_mass_properties(s: Scenario, name: str, vertices_B, volume: float,
@@ -73,11 +79,13 @@ def check_mass_properties(s: Scenario, name: str, vertices_B, volume: float,
     lo, hi = MEAN_DENSITY_RANGE
     rho = m / volume
     if not lo <= rho <= hi:
+        k_lo, k_hi = field_meta(f"{name}.mass")[2]["range"]  # shown within the key's own
         raise ScenarioError(source, f"{name}.mass",
                             f"{m:g} kg in the {volume:.4g} m^3 inside its hull is a mean "
                             f"density of {rho:.3g} kg/m^3; allowed [{lo:g}, {hi:g}] kg/m^3, "
-                            f"i.e. {name}.mass in [{lo * volume:.4g}, {hi * volume:.4g}] kg "
-                            "(a mass in tonnes, or a hull in other units?)")
+                            f"i.e. {name}.mass in [{max(lo * volume, k_lo):.4g}, "
+                            f"{min(hi * volume, k_hi):.4g}] kg (a mass in tonnes, or a hull "
+                            "in other units?)")
     com = (np.asarray(s.module.center_of_mass, float) if name == "module" else np.zeros(3))
     r2 = (np.asarray(vertices_B, float) - com) ** 2
     for i, axis in enumerate("xyz"):
@@ -126,6 +134,14 @@ def check_sea_steepness(s: Scenario, source: str = "") -> None:
                                 f"steeper than a wave can be: Miche's breaking limit "
                                 f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
                                 f"{h_max:.3g} m ({bad.size} of {a.size} such)")
+    sp = w.spectrum
+    if w.sea == "spectrum" and sp.spreading_s > 0.0 and sp.components % sp.directions:
+        n_f = sea_states.frequency_count(sp.components, sp.directions)
+        warnings.warn(SeaStateWarning(
+            f"waves.spectrum.components = {sp.components} over waves.spectrum.directions = "
+            f"{sp.directions} bins: the sea has {n_f} frequencies x {sp.directions} "
+            f"directions = {n_f * sp.directions} components (a multiple of the bins)"),
+            stacklevel=2)
     steep = steep_sea(s)
     if steep is not None:
         key, hs, tp, ratio = steep
@@ -223,9 +239,7 @@ def check_inputs(s: Scenario, source: str = "") -> None:
         if getattr(s, name).hull_mesh or (name == "module" and not s.module.present):
             continue
         size = np.array(_stated_size(s, name))
-        corners = lo + size * np.array([[i, j, k] for i in (0, 1) for j in (0, 1)
-                                        for k in (0, 1)], float)
-        check_mass_properties(s, name, corners, float(np.prod(size)), source)
+        check_mass_properties(s, name, box_vertices(lo, size), float(np.prod(size)), source)
     boxes = [("ramp", (s.ramp.length, s.ramp.breadth, s.ramp.structure_depth))]
     if not s.pontoon.hull_mesh:
         boxes.append(("pontoon", _stated_size(s, "pontoon")))

@@ -567,13 +567,13 @@ def check_consistency(s: Scenario, source: str = ""):
                             "be 0 with ship.motion = free")
     validate_occupants(s, source)
     _check_bodies(s, source)
-    _check_spectrum_grid(s, source)
     depth = s.environment.water_depth
-    if depth is not None and depth <= s.ship.draught:
+    if depth is not None and depth <= s.ship.draught and s.ship.motion != "fixed":
         raise ScenarioError(source, "environment.water_depth",
-                            f"{depth:g} m is not more than ship.draught = {s.ship.draught:g} m: "
-                            "the ship would stand on the sea floor; allowed above "
-                            f"{s.ship.draught:g} m, or null (deep water)")
+                            f"{depth:g} m is not more than ship.draught = {s.ship.draught:g} m, "
+                            f"and the ship floats (ship.motion = {s.ship.motion}): it would "
+                            f"stand on the sea floor; allowed above {s.ship.draught:g} m, or "
+                            "null (deep water); a grounded ship is ship.motion fixed")
     if s.effects.waves and s.waves.sea in ("table", "record"):
         key = f"waves.{s.waves.sea}"
         if not getattr(s.waves, s.waves.sea):
@@ -584,22 +584,6 @@ def check_consistency(s: Scenario, source: str = ""):
 #: launch happens within a few hundred metres of the stern; 10 km leaves room and keeps
 #: the poses far from where float64 positions lose the millimetre.
 MAX_COORDINATE = 1e4
-
-
-def _check_spectrum_grid(s: Scenario, source: str) -> None:
-    """A spread spectrum's components are frequencies x direction bins: in the sea it
-    makes, their number must be a multiple of the bins (it was rounded down silently).
-    Without spreading the bins are not used (a long-crested sea has one direction)."""
-    sp = s.waves.spectrum
-    used = s.effects.waves and s.waves.sea == "spectrum" and sp.spreading_s > 0.0
-    if not used or sp.components % sp.directions == 0:
-        return
-    n, d = sp.components, sp.directions
-    near = sorted({max(d, n // d * d), (n // d + 1) * d})
-    raise ScenarioError(source, "waves.spectrum.components",
-                        f"{n} is not a multiple of waves.spectrum.directions = {d}: the "
-                        f"components of a spread sea are frequencies x direction bins; "
-                        f"allowed {d}, {2 * d}, {3 * d}, ... (here {' or '.join(map(str, near))})")
 
 
 def _check_bodies(s: Scenario, source: str) -> None:

@@ -292,7 +292,7 @@ class SpectrumConfig:
                            "cos-2s spreading exponent s; 0 = long-crested")
     directions: int = P(1, 1, 100, "direction bins over mean +-90 deg (with spreading)")
     components: int = P(200, 1, 5000, "total number of regular components (with spreading: "
-                        "frequencies x directions, a multiple of directions)")
+                        "frequencies x directions, rounded to a multiple of directions)")
     f_min_factor: float = P(0.5, 0.05, 1.0, "lowest frequency / peak frequency",
                             lo_open=True)
     f_max_factor: float = P(3.0, 1.0, 20.0,

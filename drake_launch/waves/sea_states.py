@@ -68,12 +68,19 @@ def spreading_weights(theta_deg: np.ndarray, mean_deg: float, s: float) -> np.nd
     return G
 
 
+def frequency_count(n_components: int, n_directions: int) -> int:
+    """Frequencies of a spectrum discretised into ``n_components`` over ``n_directions``
+    bins: the nearest whole number of frequencies, at least one (the sea then has
+    frequencies x directions components, `diagram.inputs` warns when that differs)."""
+    return max(1, int(n_components / n_directions + 0.5))
+
+
 def spectrum_components(kind, hs, tp, gamma, direction_deg, spreading_s, n_components,
                         n_directions, lo, hi, seed):
     """(a, ω, φ, β) of a discretised spectrum (module docstring)."""
     rng = np.random.default_rng(seed)
     n_dir = max(1, int(n_directions)) if spreading_s > 0 else 1
-    n_f = max(1, int(n_components) // n_dir)
+    n_f = frequency_count(n_components, n_dir)
     fp = 1.0 / tp
     edges = np.linspace(lo * fp, hi * fp, n_f + 1)
     df = edges[1] - edges[0]

@@ -33,10 +33,11 @@ def test_inertia_bound_is_all_the_mass_at_the_farthest_corner():
     check_mass_properties(_module(m, solid), "module", CORNERS, L * B * H)
     check_mass_properties(_module(m, bound), "module", CORNERS, L * B * H)
     for i, key in enumerate(("module.inertia[0]", "module.inertia[1]", "module.inertia[2]")):
-        over = [0.5 * v for v in bound]  # triangle inequality kept
-        over[i] = bound[i] * 1.001
-        if any(over[k] > over[(k + 1) % 3] + over[(k + 2) % 3] for k in range(3)):
-            continue  # not a rigid body at all: refused by the scenario's own check
+        over = list(bound)
+        over[i] *= 1.001
+        # Still a rigid body's (the triangle inequality, with a margin of 2 m h^2 / 4 or
+        # more), so only the new bound can refuse it.
+        assert all(over[k] < over[(k + 1) % 3] + over[(k + 2) % 3] for k in range(3))
         expect = re.escape(key) + ".*at most " + re.escape(f"{bound[i]:.4g} kg m^2")
         with pytest.raises(ScenarioError, match=expect):
             check_mass_properties(_module(m, over), "module", CORNERS, L * B * H)

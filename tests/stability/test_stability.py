@@ -223,3 +223,24 @@ def test_a_map_counts_the_bem_solves_its_points_need(tmp_path, monkeypatch):
     assert bem_solves_needed(make_scenario(), [6.0, 7.0], [None], [52.26]) == 0
     assert bem_solves_needed(bem_s, [7.0], [None, 0.5], [52.26]) == 0
     assert bem_solves_needed(bem_s, [6.0, 6.5, 7.0], [None, 0.5], [52.26]) == 2
+
+
+def test_a_map_of_the_ramp_alone_takes_no_module_stations_by_default():
+    """With module.present false and no --stations the map's stations are the ramp alone
+    (the default stations, for a module, would each be refused); given stations are
+    still checked."""
+    import argparse
+
+    from drake_launch.cli import DEFAULT_STATIONS, _map_axes
+    from drake_launch.errors import ScenarioError
+
+    def axes(s, stations):
+        return _map_axes(argparse.Namespace(hinge_heights="6,7", pontoon_volumes="52.26",
+                                            stations=stations, sea_level=0.0), s)
+
+    alone = make_scenario("module.present=false")
+    assert axes(alone, None)[1] == [None]
+    assert axes(make_scenario(), None)[1] == [None, 0.5, 3.0, 6.0]
+    assert DEFAULT_STATIONS == "none,0.5,3,6"
+    with pytest.raises(ScenarioError, match="no module to place"):
+        axes(alone, "none,3")

@@ -56,10 +56,9 @@ def test_a_regular_wave_steeper_than_breaking_is_refused_naming_the_key_and_the_
     # Finite depth lowers the limit (3 m of water: 2.04 m, not 3.55 m).
     H3 = _miche(T, 3.0)
     assert H3 < 0.6 * H_max
-    check_sea_steepness(_regular(0.99 * H3, T, "environment.water_depth=3.0", "ship.draught=2.5"))
+    check_sea_steepness(_regular(0.99 * H3, T, "environment.water_depth=3.0"))
     with pytest.raises(ScenarioError, match=f"at most {H3:.3g} m"):
-        check_sea_steepness(_regular(1.01 * H3, T, "environment.water_depth=3.0",
-                                     "ship.draught=2.5"))
+        check_sea_steepness(_regular(1.01 * H3, T, "environment.water_depth=3.0"))
 
 
 def test_a_sea_steeper_than_observed_seas_is_warned_of_not_refused():
@@ -180,3 +179,26 @@ def test_a_sweep_driver_leaves_a_breaking_wave_to_the_launch_s_own_row():
         launch_id = "x"
 
     _warn_steep_seas([(Launch, _regular(0.5, 0.6))])  # raises nothing
+
+
+def test_a_spread_spectrum_s_components_round_to_whole_frequencies_with_a_warning():
+    """Components are frequencies x direction bins: 8 over 5 bins make 2 x 5 = 10 (the
+    nearest whole number of frequencies to 1.6), 7 and 1 make 5, 12 makes 10, and the
+    warning gives the count the sea has; a multiple of the bins (200 over 5) warns of
+    nothing."""
+    def spread(n):
+        return make_scenario("effects.waves=true", "waves.sea=spectrum",
+                             "waves.spectrum.spreading_s=10", "waves.spectrum.directions=5",
+                             f"waves.spectrum.components={n}")
+
+    for n, used in ((8, 10), (7, 5), (1, 5), (12, 10)):
+        with pytest.warns(SeaStateWarning, match=rf"components = {n} over .* = {used} comp"):
+            check_sea_steepness(spread(n))
+        sp = spread(n).waves.spectrum
+        a, *_ = sea_states.spectrum_components(sp.kind, sp.hs, sp.tp, sp.gamma,
+                                               sp.direction_deg, sp.spreading_s, n, 5,
+                                               sp.f_min_factor, sp.f_max_factor, 0)
+        assert a.size == used
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SeaStateWarning)
+        check_sea_steepness(spread(200))
