@@ -162,26 +162,58 @@ def make_box_hull(
     return validate_hull(mesh, name=name, source=source)
 
 
+#: Points of the Monte Carlo estimate of the volume two shells share (fixed seed: the
+#: same mesh is judged the same way every time) and the share of the smaller shell's
+#: volume above which they overlap: the estimate's resolution is 1/4000 of the box where
+#: their bounds meet.
+OVERLAP_SAMPLES = 4000
+OVERLAP_FRACTION = 1e-3
+
+
+def shared_volume(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
+    """The volume [m³] inside both closed shells ``a`` and ``b``, estimated from
+    `OVERLAP_SAMPLES` points spread uniformly (seed 0) over the box where their bounds
+    meet, each inside both when its winding number (`kernels.winding_numbers`) with
+    respect to each exceeds ½; 0 when the boxes do not meet. Shells that only touch (a
+    skid under a hull) share none. (An exact intersection needs a boolean-mesh engine the
+    package does not otherwise use.)"""
+    from drake_launch.geometry.kernels import winding_numbers
+
+    lo = np.maximum(a.bounds[0], b.bounds[0])
+    hi = np.minimum(a.bounds[1], b.bounds[1])
+    if np.any(hi <= lo):
+        return 0.0
+    pts = lo + (hi - lo) * np.random.default_rng(0).random((OVERLAP_SAMPLES, 3))
+    inside = winding_numbers(pts, np.ascontiguousarray(a.triangles)) > 0.5
+    if inside.any():
+        inside[inside] = winding_numbers(pts[inside], np.ascontiguousarray(b.triangles)) > 0.5
+    return float(np.prod(hi - lo) * inside.mean())
+
+
 def _check_shells(shells, name: str, source: str) -> None:
     """Refuse (MeshError) a hull of several closed shells unless they are separate solids
-    (a catamaran's demi-hulls): an inner shell (negative volume, a hollow hull) would
-    take its volume off the buoyancy, and overlapping shells would count the volume they
-    share twice. Overlap is judged by the shells' bounding boxes, which is strict: two
-    solids whose boxes intersect are refused even when the solids themselves do not."""
+    (a catamaran's demi-hulls, skids touching a hull): a shell inside out (a hollow hull's
+    inner surface, or a shell with its faces the wrong way round) would take its volume
+    off the buoyancy, and overlapping shells (`shared_volume` above `OVERLAP_FRACTION` of
+    the smaller) would count the volume they share twice."""
     for i, sh in enumerate(shells):
         if sh.volume <= 0:
             raise MeshError(
                 f"{source}: mesh '{name}' has {len(shells)} closed shells, one of them inside "
-                f"out (shell {i}, volume {sh.volume:.4g} m^3): a hollow hull; give its outer "
-                "surface alone (the water acts on the outside)")
+                f"out (shell {i}, volume {sh.volume:.4g} m^3): a hollow hull's inner surface "
+                "or a shell whose faces wind the wrong way; give outer surfaces alone, wound "
+                "counter-clockwise seen from outside")
     b = np.array([sh.bounds for sh in shells])  # (n, 2, 3)
     for i in range(len(shells)):
         for j in range(i + 1, len(shells)):
-            if np.all(b[i, 0] < b[j, 1]) and np.all(b[j, 0] < b[i, 1]):
+            if not (np.all(b[i, 0] < b[j, 1]) and np.all(b[j, 0] < b[i, 1])):
+                continue
+            shared = shared_volume(shells[i], shells[j])
+            if shared > OVERLAP_FRACTION * min(shells[i].volume, shells[j].volume):
                 raise MeshError(
                     f"{source}: mesh '{name}' has {len(shells)} closed shells, and shells {i} "
-                    f"and {j} overlap (their bounds intersect): the volume inside both would "
-                    "count twice; join them into one closed surface (a boolean union)")
+                    f"and {j} overlap (about {shared:.3g} m^3 inside both): that volume "
+                    "would count twice; join them into one closed surface (a boolean union)")
 
 
 def validate_hull(mesh: trimesh.Trimesh, name: str, source: str) -> HullMesh:

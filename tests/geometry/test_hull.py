@@ -80,3 +80,44 @@ def test_separate_solids_are_one_hull_and_their_volumes_add(tmp_path):
     hull = load_hull_mesh(path, "module")
     assert hull.volume == pytest.approx(a.volume + b.volume, rel=1e-12)
     assert a.volume == pytest.approx(36.0)
+
+
+def _box(extents, centre):
+    return trimesh.creation.box(extents=extents).apply_translation(centre)
+
+
+def test_winding_numbers_against_trimesh_s_inside_test():
+    """The compiled winding number is 1 inside and 0 outside a closed mesh: against
+    trimesh's ray-based `contains` on 300 random points around an icosphere (none within
+    1e-3 of its surface, where either may round)."""
+    from drake_launch.geometry.kernels import winding_numbers
+
+    m = trimesh.creation.icosphere(subdivisions=2)
+    pts = np.random.default_rng(3).uniform(-1.5, 1.5, (300, 3))
+    pts = pts[np.abs(m.nearest.signed_distance(pts)) > 1e-3]
+    w = winding_numbers(pts, np.ascontiguousarray(m.triangles))
+    assert np.all((np.abs(w - 1) < 1e-9) | (np.abs(w) < 1e-9))
+    assert np.array_equal(w > 0.5, m.contains(pts))
+
+
+def test_shells_that_touch_are_one_hull_shells_that_cross_are_refused(tmp_path):
+    """A hull with two runner skids touching its bottom is one hull of three solids; two
+    bars crossing like a plus sign share 1 m³ by hand (neither has a vertex inside the
+    other), estimated within 5 % (4,000 points: the estimate's own spread is about 1 %),
+    and are refused."""
+    from drake_launch.geometry.hull import shared_volume
+
+    hull = _box((12.0, 5.0, 2.0), (6.0, 0.0, 1.2))
+    skids = [_box((10.0, 0.3, 0.2), (6.0, y, 0.1)) for y in (-1.5, 1.5)]
+    path = tmp_path / "skids.stl"
+    trimesh.util.concatenate([hull, *skids]).export(path)
+    h = load_hull_mesh(path, "module")
+    assert h.volume == pytest.approx(120.0 + 2 * 0.6, rel=1e-6)  # STL's float32 vertices
+
+    a, b = _box((12.0, 1.0, 1.0), (0, 0, 0)), _box((1.0, 12.0, 1.0), (0, 0, 0))
+    assert not a.contains(b.vertices).any() and not b.contains(a.vertices).any()
+    assert shared_volume(a, b) == pytest.approx(1.0, rel=0.05)
+    path = tmp_path / "plus.stl"
+    trimesh.util.concatenate([a, b]).export(path)
+    with pytest.raises(MeshError, match=r"shells 0 and 1 overlap \(about 1 m\^3"):
+        load_hull_mesh(path, "module")
