@@ -166,11 +166,18 @@ def _components(s: Scenario):
     return "waves.record", a, om
 
 
+#: A table or record with more than this share of its variance at one frequency is a
+#: regular wave (bounded by Miche's limit per component), not a sea with a significant
+#: steepness.
+REGULAR_SHARE = 0.9
+
+
 def steep_sea(s: Scenario) -> tuple[str, float, float, float] | None:
     """(key, Hs, Tp, Hs/λp) of the scenario's irregular sea (a spectrum, or a wave table or
-    record of more than one component: `sea_states.component_sea`) when it is steeper
-    than observed seas (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves or
-    with a regular wave, which Miche's limit bounds)."""
+    record: `sea_states.component_sea`) when it is steeper than observed seas
+    (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves, or with a regular
+    wave: a table or record with more than `REGULAR_SHARE` of its variance at one
+    frequency, which Miche's limit bounds)."""
     w = s.waves
     if not s.effects.waves:
         return None
@@ -178,9 +185,9 @@ def steep_sea(s: Scenario) -> tuple[str, float, float, float] | None:
         key, hs, tp = "waves.spectrum", w.spectrum.hs, w.spectrum.tp
     elif w.sea in ("table", "record"):
         key, a, om = _components(s)
-        if a.size < 2:
+        hs, tp, share = sea_states.component_sea(a, om)
+        if share > REGULAR_SHARE:  # a regular wave, which Miche's limit bounds
             return None
-        hs, tp = sea_states.component_sea(a, om)
     else:
         return None
     steep = sea_states.significant_steepness(hs, tp, s.environment.gravity)

@@ -223,11 +223,27 @@ def breaking_height(period: float, depth: float, g: float) -> float:
     return float(breaking_heights(np.array([2 * math.pi / period]), depth, g)[0])
 
 
-def component_sea(a: np.ndarray, w: np.ndarray) -> tuple[float, float]:
-    """(Hs, Tp) of a sum of components of amplitudes ``a`` [m] and angular frequencies
-    ``w`` [rad/s]: Hs = 4 √m0 with m0 = Σ a²/2, Tp the period of the most energetic one."""
+def component_sea(a: np.ndarray, w: np.ndarray) -> tuple[float, float, float]:
+    """(Hs, Tp, share) of a sum of components of amplitudes ``a`` [m] at angular
+    frequencies ``w`` [rad/s] (any directions): Hs = 4 √m0 with m0 = Σ a²/2; Tp = 2π/ω at
+    the peak of the spectral density S_k = E_k / Δω_k, E_k the variance at the k-th
+    distinct frequency (summed over directions) and Δω_k the spacing around it (half the
+    distance between its neighbours; at the ends, the distance to the one neighbour), so
+    that a table of equal-energy components peaks where they crowd, not at the first;
+    share = the largest E_k / m0 (1 for a regular wave)."""
     a = np.asarray(a, float)
-    return 4.0 * math.sqrt(float(np.sum(a * a)) / 2.0), 2 * math.pi / float(w[np.argmax(a)])
+    om, inv = np.unique(np.round(np.asarray(w, float), 12), return_inverse=True)
+    E = np.bincount(inv.ravel(), weights=a * a / 2.0)
+    m0 = float(E.sum())
+    hs = 4.0 * math.sqrt(m0)
+    if om.size == 1:
+        return hs, 2 * math.pi / float(om[0]), 1.0
+    mid = np.diff(om)
+    dw = np.empty_like(om)
+    dw[0], dw[-1] = mid[0], mid[-1]
+    dw[1:-1] = 0.5 * (mid[:-1] + mid[1:])
+    k = int(np.argmax(E / dw))
+    return hs, 2 * math.pi / float(om[k]), float(E.max() / m0)
 
 
 def significant_steepness(hs: float, tp: float, g: float) -> float:

@@ -116,10 +116,33 @@ def test_a_steep_table_sea_is_warned_of_with_its_hs_and_tp(tmp_path):
         check_sea_steepness(_table(tmp_path, [(0.5, 8.0), (0.2, 10.0)])[0])
 
 
+def test_the_peak_of_an_equal_energy_table_is_where_its_components_crowd(tmp_path):
+    """Another tool's table of 60 equal-energy components of a Pierson-Moskowitz sea, Hs
+    3 m and Tp 10 s (S(ω) = 5/16 Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴), its equal-energy bins by
+    hand here): Hs within 1 % and Tp within 3 % (observed 0.3 %; a bin near the peak is
+    about 2 % of ωp wide), so its
+    steepness 1/52 gives no warning; the first component's period (2.3 s) would say 1/2.6."""
+    wp, hs = 2 * math.pi / 10.0, 3.0
+    om = np.linspace(0.2 * wp, 6.0 * wp, 200001)
+    S = 5 / 16 * hs**2 * wp**4 * om**-5 * np.exp(-1.25 * (wp / om) ** 4)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (S[1:] + S[:-1]) * np.diff(om))])
+    edges = np.interp(np.linspace(0.0, cum[-1], 61), cum, om)
+    centres = 0.5 * (edges[1:] + edges[:-1])[::-1]  # highest frequency first
+    a = np.full(60, math.sqrt(2 * cum[-1] / 60))
+    s, _ = _table(tmp_path, [(ai, 2 * math.pi / w) for ai, w in zip(a, centres, strict=True)])
+    got_hs, got_tp, share = sea_states.component_sea(a, centres)
+    assert got_hs == pytest.approx(4 * math.sqrt(cum[-1]), rel=1e-12)
+    assert got_hs == pytest.approx(hs, rel=0.01)
+    assert got_tp == pytest.approx(10.0, rel=0.03) and share < 0.05
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SeaStateWarning)
+        check_sea_steepness(s)
+
+
 def test_a_record_with_a_harmonic_steeper_than_breaking_is_refused(tmp_path):
     """A record of a 3 m amplitude, 1 s wave (20 samples a period) holds a harmonic 27
     times Miche's limit: refused naming the record; the same at 10 cm (H/λ = 0.128, below
-    the limit) is run, with the warning of a sea steeper than observed seas."""
+    the limit) is a regular wave, run without a warning of a steep sea."""
     t = np.arange(0.0, 100.0, 0.05)
     path = tmp_path / "rec.csv"
     for amp, refused in ((3.0, True), (0.1, False)):
@@ -131,7 +154,8 @@ def test_a_record_with_a_harmonic_steeper_than_breaking_is_refused(tmp_path):
                                                     r"amplitude 3 m at period 1 s"):
                 check_sea_steepness(s)
         else:
-            with pytest.warns(SeaStateWarning, match="waves.record: Hs = 0.283 m at Tp = 1 s"):
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", SeaStateWarning)
                 check_sea_steepness(s)
 
 
