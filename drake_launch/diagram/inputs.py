@@ -229,14 +229,15 @@ def check_inputs(s: Scenario, source: str = "") -> None:
         wrap(key, check_hull_size, hull, _stated_size(s, name), size_keys)
         if name in ("module", "pontoon"):
             b = hull.bounds_B
-            key, com = (("module.center_of_mass", s.module.center_of_mass) if name == "module"
-                        else ("pontoon.hull_mesh", (0.0, 0.0, 0.0)))
+            com_key, com = (("module.center_of_mass", s.module.center_of_mass)
+                            if name == "module" else ("pontoon.hull_mesh", (0.0, 0.0, 0.0)))
             for i, axis in enumerate("xyz"):
                 if not b[0, i] <= com[i] <= b[1, i]:
                     what = (f"{axis} = {com[i]:g} m" if name == "module" else
                             f"the origin of the pontoon's centred frame P (its centre of "
                             f"mass), {axis} = 0,")
-                    raise ScenarioError(source, f"{key}[{i}]" if name == "module" else key,
+                    raise ScenarioError(source,
+                                        f"{com_key}[{i}]" if name == "module" else com_key,
                                         f"{what} lies outside the hull mesh, "
                                         f"[{b[0, i]:.4g}, {b[1, i]:.4g}] m "
                                         f"({section.hull_mesh})")

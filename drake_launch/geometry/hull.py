@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import io
 import warnings
 from pathlib import Path
 
@@ -280,8 +281,8 @@ def load_hull_mesh(path: str | Path, name: str) -> HullMesh:
 
 def _stl_kind(path: str) -> str | None:
     """'binary' when the file's size is that of a binary STL with the triangle count in
-    its header (84 + 50 n bytes), 'ascii' when it is text (UTF-8, of which ASCII is a
-    part, as trimesh reads it first), else None. (trimesh
+    its header (84 + 50 n bytes), 'ascii' when it starts with 'solid' or is UTF-8 text
+    (of which ASCII is a part), else None. (trimesh
     reads anything that is not a binary STL as text, with an optional encoding detector
     whose absence it reports as an ImportError: this says what the file is instead.)"""
     with open(path, "rb") as f:
@@ -289,6 +290,8 @@ def _stl_kind(path: str) -> str | None:
         size = f.seek(0, 2)
     if len(head) == 84 and size == 84 + 50 * int.from_bytes(head[80:84], "little"):
         return "binary"
+    if head.lstrip().startswith(b"solid"):
+        return "ascii"
     with open(path, "rb") as f:
         try:
             f.read().decode("utf-8")
@@ -303,7 +306,15 @@ def _load_cached(path: str, mtime_ns: int, size: int, name: str, shown: str) -> 
         raise MeshError(f"{shown}: cannot read hull mesh for '{name}': neither a binary STL "
                         "(its size does not match its triangle count) nor an ASCII STL")
     try:
-        mesh = trimesh.load(path, force="mesh", process=False)
+        try:
+            mesh = trimesh.load(path, force="mesh", process=False)
+        except ImportError:
+            # Text that is not UTF-8 (an ASCII STL with a Latin-1 name): trimesh asks an
+            # optional encoding detector; Latin-1 reads any bytes, and the numbers are ASCII.
+            with open(path, "rb") as f:
+                text = f.read().decode("latin-1").encode("utf-8")
+            mesh = trimesh.load(io.BytesIO(text), file_type="stl", force="mesh",
+                                process=False)
     except Exception as exc:  # trimesh raises many types for unreadable files
         text = " ".join(str(exc).split())[:200]
         raise MeshError(f"{shown}: cannot read hull mesh for '{name}': {text}") from None

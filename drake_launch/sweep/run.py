@@ -319,7 +319,6 @@ def _warn_steep_seas(jobs) -> None:
     import warnings
 
     from drake_launch.diagram.inputs import SeaStateWarning, steep_sea
-    from drake_launch.errors import DrakeLaunchError
     from drake_launch.waves.sea_states import SEA_STEEPNESS_WARN
 
     steep = []

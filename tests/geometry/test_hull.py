@@ -121,3 +121,13 @@ def test_shells_that_touch_are_one_hull_shells_that_cross_are_refused(tmp_path):
     trimesh.util.concatenate([a, b]).export(path)
     with pytest.raises(MeshError, match=r"shells 0 and 1 overlap \(about 1 m\^3"):
         load_hull_mesh(path, "module")
+
+
+def test_an_ascii_stl_with_a_latin_1_name_loads(tmp_path):
+    """CAD tools write the solid's name in their own encoding: an ASCII STL of a 12.3 x
+    5.65 x 2.5 m box named 'Ångström' in Latin-1 loads, with the box's volume by hand."""
+    m = trimesh.creation.box(extents=(12.3, 5.65, 2.5)).apply_translation([6.15, 0, 1.25])
+    text = trimesh.exchange.stl.export_stl_ascii(m).replace("solid", "solid Ångström", 1)
+    path = tmp_path / "latin1.stl"
+    path.write_bytes(text.encode("latin-1"))
+    assert load_hull_mesh(path, "module").volume == pytest.approx(12.3 * 5.65 * 2.5, rel=1e-9)
