@@ -28,7 +28,8 @@ from drake_launch.geometry.hull import (
     face_cost_text,
     load_hull_mesh,
 )
-from drake_launch.scenario.load import field_meta, one_line
+from drake_launch.scenario import mass
+from drake_launch.scenario.load import one_line
 from drake_launch.scenario.schema import Scenario
 from drake_launch.ship.rao import read_rao_table
 from drake_launch.waves import sea_states
@@ -48,57 +49,6 @@ def _stated_size(s: Scenario, name: str):
     if name == "pontoon":
         return (s.pontoon.length, s.pontoon.breadth, s.pontoon.height)
     return (s.ship.stern_length, s.ship.beam, s.ship.hinge_height + s.ship.draught)
-
-
-#: Mean density of a floating body over the volume inside its closed hull [kg/m³]: from
-#: an inflatable pontoon (6-10) to solid steel (7,850). Outside it the mass is in other
-#: units (tonnes typed as kg gives 0.25 kg/m³ for the paper's module, at most about 1 for
-#: any of these bodies) or the hull is.
-MEAN_DENSITY_RANGE = (2.0, 8000.0)
-
-
-def box_vertices(lo, size) -> np.ndarray:
-    """(8, 3) corners of the box from ``lo`` (3,) with edges ``size`` (3,) [m]."""
-    unit = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)], float)
-    return np.asarray(lo, float) + np.asarray(size, float) * unit
-
-
-def check_mass_properties(s: Scenario, name: str, vertices_B, volume: float,
-                          source: str = "") -> None:
-    """Refuse (ScenarioError) a floating body's mass and inertia that no body inside its
-    hull can have: ``name`` ('module' or 'pontoon') with hull vertices ``vertices_B``
-    (n, 3) [m] in its frame B and enclosed ``volume`` [m³].
-
-    - mean density mass / volume within `MEAN_DENSITY_RANGE`;
-    - each principal moment about the centre of mass c at most m · max_v (r_j² + r_k²)
-      over the hull's vertices v, r = p_BcV_B: the moment with all the mass at the hull
-      point farthest from that axis, an upper bound for any mass inside the hull (the
-      farthest point of the convex hull is a vertex)."""
-    sec = getattr(s, name)
-    m = float(sec.mass)
-    lo, hi = MEAN_DENSITY_RANGE
-    rho = m / volume
-    if not lo <= rho <= hi:
-        k_lo, k_hi = field_meta(f"{name}.mass")[2]["range"]  # shown within the key's own
-        raise ScenarioError(source, f"{name}.mass",
-                            f"{m:g} kg in the {volume:.4g} m^3 inside its hull is a mean "
-                            f"density of {rho:.3g} kg/m^3; allowed [{lo:g}, {hi:g}] kg/m^3, "
-                            f"i.e. {name}.mass in [{max(lo * volume, k_lo):.4g}, "
-                            f"{min(hi * volume, k_hi):.4g}] kg (a mass in tonnes, or a hull "
-                            "in other units?)")
-    com = (np.asarray(s.module.center_of_mass, float) if name == "module" else np.zeros(3))
-    r2 = (np.asarray(vertices_B, float) - com) ** 2
-    for i, axis in enumerate("xyz"):
-        I_max = m * float(np.max(r2.sum(axis=1) - r2[:, i]))
-        I = float(sec.inertia[i])
-        if I > I_max * (1 + 1e-9):
-            raise ScenarioError(
-                source, f"{name}.inertia[{i}]",
-                f"I_{axis}{axis} = {I:g} kg m^2 is more than a {m:g} kg body inside its hull "
-                f"can have about its centre of mass: at most {I_max:.4g} kg m^2 (all the "
-                f"mass at the hull point farthest from the {axis} axis); its radius of "
-                f"gyration would be {math.sqrt(I / m):.4g} m, at most {math.sqrt(I_max / m):.4g}"
-                " m for this hull")
 
 
 def check_sea_steepness(s: Scenario, source: str = "") -> None:
@@ -241,13 +191,7 @@ def check_inputs(s: Scenario, source: str = "") -> None:
                                         f"{what} lies outside the hull mesh, "
                                         f"[{b[0, i]:.4g}, {b[1, i]:.4g}] m "
                                         f"({section.hull_mesh})")
-            check_mass_properties(s, name, hull.vertices_B, hull.volume, source)
-    for name, lo in (("module", (0.0, -s.module.breadth / 2, 0.0)),
-                     ("pontoon", -0.5 * np.array(_stated_size(s, "pontoon")))):
-        if getattr(s, name).hull_mesh or (name == "module" and not s.module.present):
-            continue
-        size = np.array(_stated_size(s, name))
-        check_mass_properties(s, name, box_vertices(lo, size), float(np.prod(size)), source)
+            mass.check_mass_properties(s, name, hull.vertices_B, hull.volume, source)
     boxes = [("ramp", (s.ramp.length, s.ramp.breadth, s.ramp.structure_depth))]
     if not s.pontoon.hull_mesh:
         boxes.append(("pontoon", _stated_size(s, "pontoon")))

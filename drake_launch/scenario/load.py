@@ -45,6 +45,7 @@ from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
 from drake_launch.errors import ScenarioError
 from drake_launch.occupants.assess import validate_occupants
+from drake_launch.scenario import mass
 from drake_launch.scenario.schema import Scenario
 
 #: Largest scenario file [bytes]: one with every key and comments is about 12 kB.
@@ -567,6 +568,7 @@ def check_consistency(s: Scenario, source: str = ""):
                             "be 0 with ship.motion = free")
     validate_occupants(s, source)
     _check_bodies(s, source)
+    mass.check_box_bodies(s, source)
     depth = s.environment.water_depth
     if depth is not None and depth <= s.ship.draught and s.ship.motion != "fixed":
         raise ScenarioError(source, "environment.water_depth",

@@ -61,7 +61,7 @@ def check_stability_args(s, station=None, hinge_height=None, sea_level=0.0,
         if not s.pontoon.hull_mesh:  # the volume makes the pontoon's box: its mass in it
             import copy
 
-            from drake_launch.diagram.inputs import box_vertices, check_mass_properties
+            from drake_launch.scenario.mass import box_vertices, check_mass_properties
 
             s2 = copy.deepcopy(s)
             s2.pontoon.height = v / base

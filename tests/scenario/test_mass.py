@@ -1,5 +1,5 @@
-"""The checks of the scenario's inputs before a Diagram is built (`diagram/inputs.py`):
-the mass properties a body inside its hull can have."""
+"""The mass properties a body inside its hull can have (`scenario/mass.py`), checked
+when a scenario is loaded (box hulls) or its mesh is read (`diagram/inputs.py`)."""
 
 from __future__ import annotations
 
@@ -7,18 +7,21 @@ import re
 
 import pytest
 
-from drake_launch.diagram.inputs import MEAN_DENSITY_RANGE, check_mass_properties
 from drake_launch.errors import ScenarioError
+from drake_launch.scenario.mass import MEAN_DENSITY_RANGE, check_mass_properties
 from tests.conftest import make_scenario
 
 L, B, H = 12.0, 6.0, 2.0
 CORNERS = [[x, y, z] for x in (0.0, L) for y in (-B / 2, B / 2) for z in (0.0, H)]
-SMALL = [[x, y, z] for x in (4.0, 9.0) for y in (-2.0, 2.0) for z in (0.0, 2.0)]  # 40 m³
+SMALL = [[x, y, z] for x in (0.0, 5.0) for y in (-2.0, 2.0) for z in (0.0, 2.0)]  # 40 m³
 
 
-def _module(mass, inertia):
+def _module(mass, inertia, size=(L, B, H)):
+    """A scenario whose module box is ``size`` (the loader checks it too)."""
     return make_scenario(f"module.mass={mass}", f"module.inertia={list(inertia)}",
-                         f"module.center_of_mass=[{L / 2}, 0.0, {H / 2}]")
+                         f"module.length={size[0]}", f"module.breadth={size[1]}",
+                         f"module.height={size[2]}",
+                         f"module.center_of_mass=[{size[0] / 2}, 0.0, {size[2] / 2}]")
 
 
 def test_inertia_bound_is_all_the_mass_at_the_farthest_corner():
@@ -50,7 +53,7 @@ def test_mean_density_range_at_its_ends():
     lo, hi = MEAN_DENSITY_RANGE
     small = [1.0, 1.0, 1.0]
     for rho in (lo, hi):
-        check_mass_properties(_module(rho * V, small), "module", SMALL, V)
+        check_mass_properties(_module(rho * V, small, (5.0, 4.0, 2.0)), "module", SMALL, V)
     for rho in (lo * 0.99, hi * 1.01):
         with pytest.raises(ScenarioError, match=r"'module.mass'.*mean density"):
-            check_mass_properties(_module(rho * V, small), "module", SMALL, V)
+            check_mass_properties(_module(rho * V, small, (5.0, 4.0, 2.0)), "module", SMALL, V)
