@@ -21,13 +21,6 @@ import math
 import numpy as np
 
 from drake_launch.errors import DrakeLaunchError, ScenarioError
-from drake_launch.geometry.hull import (
-    MAX_FACES,
-    box_face_count,
-    check_hull_size,
-    face_cost_text,
-    load_hull_mesh,
-)
 from drake_launch.scenario import mass
 from drake_launch.scenario.load import one_line
 from drake_launch.scenario.schema import Scenario
@@ -164,6 +157,16 @@ def check_inputs(s: Scenario, source: str = "") -> None:
             raise ScenarioError(source, key, one_line(exc)) from None
 
     check_sea_steepness(s, source)
+    # trimesh (1.2 s to import) only once the sea is known to be possible: a breaking wave
+    # is refused as fast as a key out of its range.
+    from drake_launch.geometry.hull import (
+        MAX_FACES,
+        box_face_count,
+        check_hull_size,
+        face_cost_text,
+        load_hull_mesh,
+    )
+
     if s.effects.waves and s.waves.sea == "table":
         sea_states.table_components(s.waves.table)
     if s.effects.waves and s.waves.sea == "record":
