@@ -331,6 +331,7 @@ def _cmd_stability(args) -> int:
             files = {"stability_map.csv": rows_csv(rows), **map_pngs(rows, s.name)}
             for name, data in files.items():
                 folder.write(name, data)
+            _stop_if_signalled(args)
             folder.commit()
             print(f"{map_summary(rows)}; wrote {folder.out / 'stability_map.csv'} and "
                   f"{len(set(r['module_station'] for r in rows))} maps")
@@ -339,6 +340,7 @@ def _cmd_stability(args) -> int:
                            args.pontoon_volume)
         report = {k: v for k, v in r.items() if not k.startswith("_")}
         folder.write("stability.json", json.dumps(jsonable(report), indent=2) + "\n")
+        _stop_if_signalled(args)
         folder.commit()
     except BaseException:
         folder.discard()
@@ -539,6 +541,7 @@ def _cmd_run(args) -> int:
             # lives while playback.html is built, so its "listening at" line is not shown.
             with quiet_drake_log():
                 meshcat = make_meshcat(host=args.meshcat_host, port=0)
+        _stop_if_signalled(args)  # a signal swallowed while the libraries loaded
         result = run_launch(scenario, progress=not args.no_progress)
         extra = {}
         if meshcat is not None:
@@ -546,6 +549,7 @@ def _cmd_run(args) -> int:
 
             record_launch(meshcat, result, show_forces=args.playback_forces)
             extra["playback.html"] = meshcat.StaticHtml()
+        _stop_if_signalled(args)
         written = write_outputs(result, figures=False if args.no_figures else None,
                                 extra=extra, folder=folder)
     except BaseException:
@@ -585,6 +589,7 @@ def _cmd_model(args) -> int:
     args._folder = folder
     try:
         path = write_model(folder.tmp, s, make_layout(s))
+        _stop_if_signalled(args)
         folder.commit()
     except BaseException:
         folder.discard()
@@ -624,6 +629,15 @@ def _interrupted(signum, args) -> int:
     return 128 + int(signum)
 
 
+def _stop_if_signalled(args) -> None:
+    """Raise `Interrupted` if a SIGINT or SIGTERM arrived and was swallowed on the way
+    (a library's ``except BaseException``: trimesh's import catches one), so that a
+    command stops before its next long step or its outputs, not after them."""
+    signals = getattr(args, "_signals", None)
+    if signals is not None and signals.first is not None:
+        raise Interrupted(signals.first)
+
+
 def main(argv=None) -> int:
     """Run the command line; returns the exit status (module docstring)."""
     previous_showwarning = warnings.showwarning
@@ -635,6 +649,7 @@ def main(argv=None) -> int:
             try:
                 parser = build_parser()
                 args = parser.parse_args(argv)
+                args._signals = signals
                 commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model,
                             "play": _cmd_play, "stability": _cmd_stability, "bem": _cmd_bem,
                             "sweep": _cmd_sweep, "sweep-plot": _cmd_sweep_plot}

@@ -132,3 +132,31 @@ def test_a_second_run_replaces_the_whole_set(tmp_path):
     assert names == {"timeseries.csv", "summary.json", "scenario_resolved.yaml",
                      "trajectory.npz"}
     assert sorted(f.name for f in tmp_path.iterdir()) == ["out"]
+
+
+def test_a_signal_a_library_swallows_while_loading_still_stops_the_run(tmp_path,
+                                                                       monkeypatch, capsys):
+    """A library's `except BaseException` (trimesh's import catches one) can swallow the
+    Interrupted a SIGTERM raises while the scenario is loaded: the run still stops before
+    its simulation (exit 143, nothing written), not after writing its outputs. In-process:
+    the loading step is wrapped so that it sends itself SIGTERM and swallows it."""
+    from drake_launch import cli
+
+    real_load = cli._load
+
+    def load_swallowing(args):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.1)  # the handler runs here and raises Interrupted...
+        except BaseException:  # ...which a library swallows
+            pass
+        return real_load(args)
+
+    monkeypatch.setattr(cli, "_load", load_swallowing)
+    out = tmp_path / "o"
+    t0 = time.perf_counter()
+    code = cli.main(["run", str(SCENARIO1), "--set", "simulation.duration=5",
+                     "--out", str(out), "--no-progress", "--no-figures"])
+    assert code == 143 and time.perf_counter() - t0 < 20.0
+    assert "interrupted by SIGTERM" in capsys.readouterr().err
+    assert not out.exists() and not list(tmp_path.iterdir())
