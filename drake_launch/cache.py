@@ -40,6 +40,30 @@ def cache_dir(kind: str) -> Path:
     return d
 
 
+def check_cache() -> None:
+    """Refuse (DrakeLaunchError naming the variable that chose it) a cache folder that
+    cannot be created or written: ``$DRAKE_LAUNCH_CACHE`` (or the user's cache folder)
+    and ``$NUMBA_CACHE_DIR``. Checked before a command computes anything: a BEM solve
+    would otherwise be lost at its end, and numba would fall back to writing its kernels
+    inside the package's source folders."""
+    import tempfile
+
+    from drake_launch.errors import DrakeLaunchError
+
+    user_numba = os.environ.get(NUMBA_ENV) != str(cache_root() / "kernels")
+    for folder, var in ((cache_root(), ENV), (kernel_cache_dir(),
+                                              NUMBA_ENV if user_numba else ENV)):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryFile(dir=folder):
+                pass
+        except OSError as exc:
+            chosen = f"{var}={os.environ[var]}" if os.environ.get(var) else "the user's cache"
+            raise DrakeLaunchError(
+                f"{chosen}: the cache folder {folder} cannot be used ({exc.strerror or exc}); "
+                f"set {var} to a folder you can write") from None
+
+
 def kernel_cache_dir() -> Path:
     """Where numba keeps the compiled kernels: ``$NUMBA_CACHE_DIR`` if set, else
     ``cache_root()/kernels`` (not created: numba creates it on its first write)."""

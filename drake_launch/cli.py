@@ -650,6 +650,10 @@ def main(argv=None) -> int:
                 parser = build_parser()
                 args = parser.parse_args(argv)
                 args._signals = signals
+                if args.command not in ("show", "play", "sweep-plot"):  # they compute nothing
+                    from drake_launch.cache import check_cache
+
+                    check_cache()
                 commands = {"run": _cmd_run, "show": _cmd_show, "model": _cmd_model,
                             "play": _cmd_play, "stability": _cmd_stability, "bem": _cmd_bem,
                             "sweep": _cmd_sweep, "sweep-plot": _cmd_sweep_plot}

@@ -102,3 +102,21 @@ def test_model_writes_sdf_and_meshes(tmp_path):
     assert p.returncode == 0
     assert (tmp_path / "m" / "launch_system.sdf").is_file()
     assert (tmp_path / "m" / "meshes" / "module_hull.obj").is_file()
+
+
+@pytest.mark.parametrize("var", ["DRAKE_LAUNCH_CACHE", "NUMBA_CACHE_DIR"])
+def test_an_unusable_cache_folder_is_refused_before_any_work(tmp_path, var):
+    """A cache variable naming a file: exit 2 naming the variable, before a BEM solve could
+    be lost at its end or numba fall back to writing kernels into the package's source."""
+    import os
+
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    env = {**os.environ, var: str(blocker)}
+    if var == "DRAKE_LAUNCH_CACHE":
+        env.pop("NUMBA_CACHE_DIR", None)
+    p = subprocess.run([*CLI, "run", str(SCENARIO1), "--out", str(tmp_path / "o"),
+                        "--no-progress"], capture_output=True, text=True, env=env)
+    assert p.returncode == 2, p.stderr
+    assert f"{var}={blocker}: the cache folder" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "o").exists()
