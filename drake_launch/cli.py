@@ -339,7 +339,8 @@ def _cmd_stability(args) -> int:
         r = ramp_stability(s, args.station, args.hinge_height, args.sea_level,
                            args.pontoon_volume)
         report = {k: v for k, v in r.items() if not k.startswith("_")}
-        folder.write("stability.json", json.dumps(jsonable(report), indent=2) + "\n")
+        folder.write("stability.json",
+                     json.dumps(jsonable(report), indent=2, allow_nan=False) + "\n")
         _stop_if_signalled(args)
         folder.commit()
     except BaseException:

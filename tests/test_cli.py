@@ -120,3 +120,20 @@ def test_an_unusable_cache_folder_is_refused_before_any_work(tmp_path, var):
     assert p.returncode == 2, p.stderr
     assert f"{var}={blocker}: the cache folder" in p.stderr and "Traceback" not in p.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_summary_json_is_strict_json(tmp_path):
+    """JSON has no NaN or Infinity: a fixed-step run's smallest error-controlled step (not
+    a number) and a release never reached (t = inf) are written as null, and the file
+    parses with a parser that refuses those tokens."""
+    p = run("run", SCENARIO1, "--set", "simulation.integrator=explicit_euler", "--set",
+            "simulation.max_step=0.001", "--set", "simulation.duration=0.05", "--set",
+            "initial.module.release_time=.inf", "--out", tmp_path / "o", "--no-progress",
+            "--no-figures")
+    assert p.returncode == 0, p.stderr
+
+    def refuse(token):
+        raise ValueError(f"not JSON: {token}")
+
+    s = json.loads((tmp_path / "o" / "summary.json").read_text(), parse_constant=refuse)
+    assert s["release_time"] is None and s["integrator"]["smallest_step"] is None

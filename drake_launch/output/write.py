@@ -26,6 +26,7 @@ import contextlib
 import csv
 import io
 import json
+import math
 import os
 import re
 import shutil
@@ -379,13 +380,18 @@ def trajectory_npz(result) -> bytes:
 
 
 def jsonable(x):
-    """``x`` with numpy scalars turned into Python ones, for json.dumps."""
+    """``x`` with numpy scalars turned into Python ones and non-finite floats into None,
+    for json.dumps(allow_nan=False): JSON has no NaN or Infinity (Python writes them as
+    tokens strict parsers refuse), so a value that is not a number (a fixed-step run's
+    smallest error-controlled step) or never happens (a release at t = inf) is null."""
     if isinstance(x, dict):
         return {k: jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
         return [jsonable(v) for v in x]
     if isinstance(x, (np.floating, np.integer, np.bool_)):
-        return x.item()
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
     return x
 
 
@@ -393,7 +399,7 @@ def render_outputs(result, figures: bool | None = None) -> dict[str, bytes | str
     """Every file of a run, rendered in memory: name → content."""
     items: dict[str, bytes | str] = {
         "timeseries.csv": timeseries_csv(result.columns),
-        "summary.json": json.dumps(jsonable(result.summary), indent=2) + "\n",
+        "summary.json": json.dumps(jsonable(result.summary), indent=2, allow_nan=False) + "\n",
         "scenario_resolved.yaml": dump_scenario(result.scenario),
         "trajectory.npz": trajectory_npz(result),
     }
