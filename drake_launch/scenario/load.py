@@ -626,6 +626,14 @@ def _check_bodies(s: Scenario, source: str) -> None:
                             f"{init.station:g} m: the module's trailing end must be on the "
                             f"ramp (at most ramp.length = {s.ramp.length:g} m) with placement "
                             "on_ramp")
+    if m.present and init.placement == "on_deck" and \
+            init.station + m.center_of_mass[0] > 0.0:
+        raise ScenarioError(source, "initial.module.station",
+                            f"{init.station:g} m puts the module's centre of mass "
+                            f"{init.station + m.center_of_mass[0]:g} m aft of the hinge, off "
+                            f"the deck, with placement on_deck: allowed at most "
+                            f"{-m.center_of_mass[0]:g} m (-module.center_of_mass[0]; "
+                            f"{-m.length:g} m puts the whole module on the deck)")
     if m.present and init.placement == "on_deck" and init.station < -s.ship.stern_length:
         raise ScenarioError(source, "initial.module.station",
                             f"{init.station:g} m: the module must be on the modelled deck "
