@@ -137,3 +137,16 @@ def test_summary_json_is_strict_json(tmp_path):
 
     s = json.loads((tmp_path / "o" / "summary.json").read_text(), parse_constant=refuse)
     assert s["release_time"] is None and s["integrator"]["smallest_step"] is None
+
+
+def test_a_module_held_to_the_end_has_the_peaks_of_the_whole_run(tmp_path):
+    """A release after the run's end: the module is held throughout, and its peaks are
+    those of the whole run (the contact's settling at about 0.1 s is the largest force,
+    above its value at the end), not the last sample's."""
+    p = run("run", SCENARIO1, "--set", "simulation.duration=1.0", "--set",
+            "initial.module.release_time=5", "--out", tmp_path / "o", "--no-progress",
+            "--no-figures")
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["peaks_from_time"] == 0.0
+    assert s["peak_contact_force"]["time"] < 0.5

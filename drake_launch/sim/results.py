@@ -168,7 +168,9 @@ def build_result(ld, recorder, stats, T) -> LaunchResult:
     # growing sea before it are not the launch), leaving out the start of a slide from
     # rest on the ramp while the friction is in its regularisation (`outcomes`).
     t_rel = s.initial.module.release_time if "module" in ld.bodies else 0.0
-    window = ts >= min(t_rel, ts[-1])
+    # A module held to the end (release after the run): its peaks over the whole run, not
+    # at the last sample alone.
+    window = ts >= t_rel if t_rel <= ts[-1] else np.ones(ts.size, bool)
     if "module" in ld.bodies and RAMP_NORMAL in scols:
         slip_min = s.outcomes.start_slip_factor * s.contact.regularisation_speed
         start = (scols[RAMP_NORMAL] > 0.0) & (sx["slip_speed"] < slip_min)
