@@ -10,6 +10,7 @@ kernels compile on a first run) is timed apart from the simulation (`warm_up`).
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -96,6 +97,43 @@ def check_duration(duration, source: str = "run_launch") -> float:
     return float(check_key_value("simulation.duration", duration, f"{source} duration"))
 
 
+#: Explicit schemes Drake runs without error control (their steps are max_step), and
+#: those run so when simulation.use_error_control is false.
+FIXED_STEP_EXPLICIT = ("explicit_euler", "semi_explicit_euler", "runge_kutta2")
+EXPLICIT = FIXED_STEP_EXPLICIT + ("runge_kutta3", "runge_kutta5", "bogacki_shampine3")
+#: Largest h ω of a fixed explicit step on the module's contact oscillation without a
+#: warning: explicit Euler and RK2 are unstable on an undamped oscillator at any step and
+#: need h ω well below 1 for the contact's damping to hold them.
+FIXED_STEP_MAX_H_OMEGA = 0.5
+
+
+class IntegratorWarning(UserWarning):
+    """An integration setting that will not resolve the launch's fastest motion."""
+
+
+def warn_fixed_step(s: Scenario) -> None:
+    """Warn (IntegratorWarning) of an explicit scheme at fixed steps of max_step whose
+    h ω exceeds `FIXED_STEP_MAX_H_OMEGA`, ω = √(n k / m) the module's heave on its n
+    contact nodes of stiffness k (contact.stiffness; 40 rad/s for the paper's module)."""
+    import warnings
+
+    sim = s.simulation
+    fixed = sim.integrator in FIXED_STEP_EXPLICIT or (
+        sim.integrator in EXPLICIT and not sim.use_error_control)
+    if not (fixed and s.module.present and s.effects.contact):
+        return
+    n = s.contact.nodes_along * s.contact.nodes_across
+    w = math.sqrt(n * s.contact.stiffness / s.module.mass)
+    if sim.max_step * w > FIXED_STEP_MAX_H_OMEGA:
+        warnings.warn(IntegratorWarning(
+            f"simulation.integrator = {sim.integrator} takes fixed steps of "
+            f"simulation.max_step = {sim.max_step:g} s, but the module on its contact nodes "
+            f"oscillates at {w:.3g} rad/s (period {2 * math.pi / w:.3g} s): h w = "
+            f"{sim.max_step * w:.2g}, above {FIXED_STEP_MAX_H_OMEGA:g}, so the results are not "
+            f"resolved; use max_step <= {FIXED_STEP_MAX_H_OMEGA / w:.2g} s or an "
+            "error-controlled scheme (runge_kutta3, the default)"), stacklevel=2)
+
+
 def check_run_budget(s: Scenario, duration: float | None = None, source: str = "") -> None:
     """Refuse (ScenarioError) a run whose outputs or step records would not fit: samples
     x values per sample above OUTPUT_BUDGET_VALUES, or more than MAX_RECORDED_STEPS
@@ -110,6 +148,7 @@ def check_run_budget(s: Scenario, duration: float | None = None, source: str = "
                             f"~{VALUES_PER_SAMPLE} values = {values:.3g} values, more than the "
                             f"output budget of {OUTPUT_BUDGET_VALUES:.0e} (~0.7 GB of memory); "
                             "lower simulation.sample_rate or simulation.duration")
+    warn_fixed_step(s)
     steps = T / sim.max_step
     if steps > MAX_RECORDED_STEPS:
         raise ScenarioError(source, "simulation.max_step",
