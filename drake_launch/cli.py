@@ -403,6 +403,12 @@ def _cmd_bem(args) -> int:
             wn, an, bn, zeta = nat
             print(f"{head} {wn:9.3f} {2 * math.pi / wn:6.3f} {an:11.4g} "
                   f"{bn:11.4g} {zeta:6.3f}")
+    paper = [f"{name}.hydrodynamic_model" for name in requests
+             if getattr(s, name).hydrodynamic_model == "paper"]
+    if paper:  # computed for a bem scenario of the same hulls, not used by this one
+        print(f"drake-launch: note: {args.scenario} sets {' and '.join(paper)} = paper: "
+              "these coefficients are not used by its runs (set bem to use them)",
+              file=sys.stderr)
 
 
 def _add_sweep_parser(sub):

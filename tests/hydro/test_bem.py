@@ -542,6 +542,8 @@ def test_cli_bem_prints_the_shipped_files_and_the_table(tmp_path):
     for word in ("module: shipped", "pontoon: shipped", "heave", "pitch", "A_inf"):
         assert word in out
     assert not (tmp_path / "bem").exists()  # nothing solved, nothing cached
+    # Scenario 1 keeps the paper's model: the command says its runs do not use these.
+    assert "module.hydrodynamic_model and pontoon.hydrodynamic_model = paper" in p.stderr
 
 
 # --------------------------------------------------------------------------------------
