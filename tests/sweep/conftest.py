@@ -48,6 +48,23 @@ def wait_for(predicate, timeout: float, what: str, poll: float = 0.05, proc=None
         time.sleep(poll)
 
 
+def refused_sweep(folder: Path, body: str):
+    """(sweep file, Sweep, output folder) of a sweep over ``body`` whose every launch is
+    already kept in ``folder/out`` as a bad-input row: a finished sweep's folder, made
+    without a cluster."""
+    from drake_launch.sweep import load_sweep
+    from drake_launch.sweep import table as tbl
+
+    path = write_sweep(folder, body)
+    sw = load_sweep(path)
+    out = Path(folder) / "out"
+    tbl.write_manifest(out, sw.manifest())
+    for launch in sw.launches:
+        tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), "bad input",
+                                         "refused", None, None, None, 0.0, None))
+    return path, sw, out
+
+
 def parts(out: Path) -> list[Path]:
     d = Path(out) / "parts"
     return sorted(d.glob("*.parquet")) if d.is_dir() else []

@@ -17,7 +17,7 @@ from drake_launch.cli import main
 from drake_launch.sweep import load_sweep, read_results
 from drake_launch.sweep import table as tbl
 from drake_launch.sweep.plots import exceedance_curves, grid_cells
-from tests.sweep.conftest import write_sweep
+from tests.sweep.conftest import refused_sweep, write_sweep
 
 
 def test_flatten_joins_dicts_and_splits_lists():
@@ -196,13 +196,7 @@ def test_sweep_plot_of_a_damaged_or_foreign_folder_exits_2(fake_sweep, tmp_path,
 
 
 def test_sweep_plot_of_a_sweep_without_an_ok_launch_says_so(tmp_path, capsys):
-    path = write_sweep(tmp_path, "grid:\n  contact.friction: [0.03, 0.06]\n")
-    sw = load_sweep(path)
-    out = tmp_path / "out"
-    tbl.write_manifest(out, sw.manifest())
-    for launch in sw.launches:
-        tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), "bad input",
-                                         "refused", None, None, None, 0.0, None))
+    _, _, out = refused_sweep(tmp_path, "grid:\n  contact.friction: [0.03, 0.06]\n")
     assert main(["sweep-plot", str(out)]) == 2
     err = capsys.readouterr().err.strip()
     assert f"{out}: no launch finished ok (2 bad input)" in err and len(err.splitlines()) == 1

@@ -9,9 +9,8 @@ from __future__ import annotations
 import pytest
 
 from drake_launch.cli import main
-from drake_launch.sweep import load_sweep, read_results
-from drake_launch.sweep import table as tbl
-from tests.sweep.conftest import write_sweep
+from drake_launch.sweep import read_results
+from tests.sweep.conftest import refused_sweep, write_sweep
 
 BODY = "set:\n  simulation.duration: 0.5\ngrid:\n  contact.friction: [0.03, 0.06]\n"
 #: A scheduler address Dask refuses at once (no port): the connection fails in the
@@ -76,13 +75,7 @@ def test_a_finished_sweeps_folder_is_resumed(tmp_path, capsys):
     """Every launch kept: --resume needs no cluster (an unreachable scheduler is not
     reached) and assembles the table again; a killed writer's temporary file of the table
     does not make the folder foreign, nor do the figures sweep-plot wrote into it."""
-    path = write_sweep(tmp_path, BODY)
-    sw = load_sweep(path)
-    out = tmp_path / "out"
-    tbl.write_manifest(out, sw.manifest())
-    for launch in sw.launches:
-        tbl.write_part(out, tbl.make_row(launch, tbl.params_flat(launch), "bad input",
-                                         "refused", None, None, None, 0.0, None))
+    path, _, out = refused_sweep(tmp_path, BODY)
     (out / ".results.parquet.k2j4x_").write_bytes(b"half")
     (out / "sweep.lock").write_text("")
     for png in ("operability_map_occupants.governing.ratio.png",
