@@ -135,6 +135,27 @@ def check_output_folder(out, flag: str = "--out", kind: str = "run", is_output=N
     return p
 
 
+def make_folders(folder, created: list[Path]) -> None:
+    """Create ``folder`` and its missing parents (mode 0o777 less the umask), appending
+    each to ``created`` as it is made, outermost first: after a failure part-way the list
+    holds what `remove_folders` should take away. OSError as mkdir raises it."""
+    missing = []
+    d = Path(folder)
+    while not d.exists():
+        missing.append(d)
+        d = d.parent
+    for d in reversed(missing):
+        d.mkdir()
+        created.append(d)
+
+
+def remove_folders(created: list[Path]) -> None:
+    """Remove the folders `make_folders` created, innermost first, those still empty."""
+    for d in reversed(created):
+        with contextlib.suppress(OSError):
+            d.rmdir()
+
+
 @contextlib.contextmanager
 def signals_held():
     """Hold SIGINT and SIGTERM back (delivered when the block ends), in the main thread."""
@@ -176,15 +197,8 @@ class RunFolder:
         if self.tmp is not None:
             return self
         parent = self.out.parent
-        missing = []
-        anc = parent
-        while not anc.exists():
-            missing.append(anc)
-            anc = anc.parent
         try:
-            for d in reversed(missing):
-                d.mkdir(mode=0o777)
-                self._created.append(d)
+            make_folders(parent, self._created)
             self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.tmp-", dir=parent))
             os.chmod(self.tmp, 0o777 & ~_umask())
         except OSError as exc:
@@ -252,9 +266,7 @@ class RunFolder:
             if self.tmp is not None:
                 shutil.rmtree(self.tmp, ignore_errors=True)
                 self.tmp = None
-            for d in reversed(self._created):
-                with contextlib.suppress(OSError):
-                    d.rmdir()
+            remove_folders(self._created)
             self._created = []
 
     def __enter__(self) -> RunFolder:
@@ -313,14 +325,7 @@ def write_files(folder, files: dict[str, bytes], flag: str = "--out") -> list[Pa
     created: list[Path] = []
     written: list[Path] = []
     try:
-        missing = []
-        anc = p
-        while not anc.exists():
-            missing.append(anc)
-            anc = anc.parent
-        for d in reversed(missing):
-            d.mkdir()
-            created.append(d)
+        make_folders(p, created)
         for name, data in files.items():
             atomic_write_bytes(p / name, data)
             written.append(p / name)
@@ -329,9 +334,7 @@ def write_files(folder, files: dict[str, bytes], flag: str = "--out") -> list[Pa
             for w in written:
                 with contextlib.suppress(OSError):
                     w.unlink()
-            for d in reversed(created):
-                with contextlib.suppress(OSError):
-                    d.rmdir()
+            remove_folders(created)
         raise OutputError(f"{flag} {p}: cannot write there ({exc.strerror or exc})") from None
     return written
 

@@ -51,6 +51,8 @@ from drake_launch.output.write import (
     OutputError,
     atomic_write_bytes,
     check_output_folder,
+    make_folders,
+    remove_folders,
     signals_held,
 )
 from drake_launch.sweep import table as tbl
@@ -136,26 +138,13 @@ def check_sweep_folder(out, flag: str = "--out") -> Path:
 
 def _make_folder(out: Path, flag: str) -> list[Path]:
     """Create ``out`` and its missing parents; the folders created, outermost first."""
-    missing = []
-    d = out
-    while not d.exists():
-        missing.append(d)
-        d = d.parent
-    created = []
+    created: list[Path] = []
     try:
-        for d in reversed(missing):
-            d.mkdir()
-            created.append(d)
+        make_folders(out, created)
     except OSError as exc:
-        _remove_created(created)
+        remove_folders(created)
         raise OutputError(f"{flag} {out}: cannot write there ({exc.strerror or exc})") from None
     return created
-
-
-def _remove_created(created: list[Path]) -> None:
-    for d in reversed(created):
-        with contextlib.suppress(OSError):
-            d.rmdir()
 
 
 def _undo(out: Path, before: set[str]) -> None:
@@ -250,7 +239,7 @@ def run_sweep(sweep: Sweep, out: str | Path, *, workers: int = 2, scheduler: str
                 raise
     except BaseException:
         if not kept:
-            _remove_created(created)
+            remove_folders(created)
         raise
 
 
