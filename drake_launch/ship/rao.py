@@ -52,24 +52,27 @@ class RaoTable:
         propagation directions (n,) [deg] fall in: what `__call__` interpolates across
         (360 for a table of one direction, used for every wave); 0 on a table direction
         (within 1e-6 deg: nothing is interpolated)."""
+        dd, b, i = self._direction_bracket(direction_deg)
+        on = np.minimum(b - dd[i], dd[i + 1] - b) < 1e-6
+        return np.where(on, 0.0, dd[i + 1] - dd[i])
+
+    def _direction_bracket(self, direction_deg):
+        """(dd, b, i): the table's directions closed periodically (the first + 360 at the
+        end), the directions (n,) [deg] brought into [dd[0], dd[0] + 360), and the index
+        of the table direction at or below each: b lies in [dd[i], dd[i + 1]]."""
         b = np.mod(np.atleast_1d(np.asarray(direction_deg, float)), 360.0)
         d = self.directions
         dd = np.concatenate([d, [d[0] + 360.0]])
         b = np.where(b < d[0], b + 360.0, b)
         i = np.clip(np.searchsorted(dd, b, side="right") - 1, 0, len(dd) - 2)
-        on = np.minimum(b - dd[i], dd[i + 1] - b) < 1e-6
-        return np.where(on, 0.0, dd[i + 1] - dd[i])
+        return dd, b, i
 
     def __call__(self, period, direction_deg) -> np.ndarray:
         """(n, 6) complex RAOs at periods (n,) [s] and propagation directions (n,) [deg]."""
         T = np.clip(np.atleast_1d(np.asarray(period, float)), self.periods[0], self.periods[-1])
-        b = np.mod(np.atleast_1d(np.asarray(direction_deg, float)), 360.0)
-        d = self.directions
-        # Periodic in direction: append the first direction + 360.
-        dd = np.concatenate([d, [d[0] + 360.0]])
+        # Periodic in direction: the first direction's RAOs again at its + 360.
+        dd, b, i = self._direction_bracket(direction_deg)
         HH = np.concatenate([self.H, self.H[:1]], axis=0)
-        b = np.where(b < d[0], b + 360.0, b)
-        i = np.clip(np.searchsorted(dd, b, side="right") - 1, 0, len(dd) - 2)
         wb = (b - dd[i]) / (dd[i + 1] - dd[i])
         j = np.clip(np.searchsorted(self.periods, T, side="right") - 1, 0,
                     len(self.periods) - 2)
