@@ -59,14 +59,10 @@ def check_stability_args(s, station=None, hinge_height=None, sea_level=0.0,
                           "unit": f"m^3 (pontoon.height's range [{lo:g}, {hi:g}] m over the "
                                   f"{s.pontoon.length:g} x {s.pontoon.breadth:g} m pontoon)"})
         if not s.pontoon.hull_mesh:  # the volume makes the pontoon's box: its mass in it
-            import copy
-
             from drake_launch.scenario.mass import box_vertices, check_mass_properties
 
-            s2 = copy.deepcopy(s)
-            s2.pontoon.height = v / base
-            size = np.array([s2.pontoon.length, s2.pontoon.breadth, s2.pontoon.height])
-            check_mass_properties(s2, "pontoon", box_vertices(-0.5 * size, size), v,
+            size = np.array([s.pontoon.length, s.pontoon.breadth, v / base])
+            check_mass_properties(s, "pontoon", box_vertices(-0.5 * size, size), v,
                                   f"{n['pontoon_volume']} {v:g} m^3")
         pontoon_volume = v
     return station, hinge_height, sea_level, pontoon_volume
