@@ -64,8 +64,9 @@ def check_sea_steepness(s: Scenario, source: str = "") -> None:
                                 f"steeper than a wave can be: Miche's breaking limit "
                                 f"H/lambda = {sea_states.MICHE} tanh(k d) allows at most "
                                 f"{h_max:.3g} m")
-    if w.sea in ("table", "record"):
-        key, a, om = _components(s)
+    components = _components(s) if w.sea in ("table", "record") else None
+    if components is not None:
+        key, a, om = components
         bad = np.flatnonzero(2.0 * a > sea_states.breaking_heights(om, depth, env.gravity))
         if bad.size:
             i = int(bad[np.argmax(a[bad])])
@@ -85,7 +86,7 @@ def check_sea_steepness(s: Scenario, source: str = "") -> None:
             f"{sp.directions} bins: the sea has {n_f} frequencies x {sp.directions} "
             f"directions = {n_f * sp.directions} components (a multiple of the bins)"),
             stacklevel=2)
-    steep = steep_sea(s)
+    steep = steep_sea(s, components)
     if steep is not None:
         key, hs, tp, ratio = steep
         # One message for every caller (the CLI, the build, the run check the same
@@ -115,19 +116,21 @@ def _components(s: Scenario):
 REGULAR_SHARE = 0.9
 
 
-def steep_sea(s: Scenario) -> tuple[str, float, float, float] | None:
+def steep_sea(s: Scenario, components=None) -> tuple[str, float, float, float] | None:
     """(key, Hs, Tp, Hs/λp) of the scenario's irregular sea (a spectrum, or a wave table or
     record: `sea_states.component_sea`) when it is steeper than observed seas
     (`sea_states.SEA_STEEPNESS_WARN`), else None (also without waves, or with a regular
     wave: a table or record with more than `REGULAR_SHARE` of its variance at one
-    frequency, which Miche's limit bounds)."""
+    frequency, which Miche's limit bounds). ``components``: the table's or record's
+    (key, amplitudes, angular frequencies) when the caller has read them (`_components`).
+    """
     w = s.waves
     if not s.effects.waves:
         return None
     if w.sea == "spectrum" and w.spectrum.hs > 0.0:
         key, hs, tp = "waves.spectrum", w.spectrum.hs, w.spectrum.tp
     elif w.sea in ("table", "record"):
-        key, a, om = _components(s)
+        key, a, om = components if components is not None else _components(s)
         hs, tp, share = sea_states.component_sea(a, om)
         if share > REGULAR_SHARE:  # a regular wave, which Miche's limit bounds
             return None
@@ -167,11 +170,7 @@ def check_inputs(s: Scenario, source: str = "") -> None:
         load_hull_mesh,
     )
 
-    if s.effects.waves and s.waves.sea == "table":
-        sea_states.table_components(s.waves.table)
-    if s.effects.waves and s.waves.sea == "record":
-        sea_states.record_components(s.waves.record, s.waves.record_direction_deg,
-                                     s.waves.record_components)
+    # (The wave table or record was read and checked by check_sea_steepness.)
     if s.ship.motion == "rao":
         read_rao_table(s.ship.rao_table)
     for key, name, size_keys in HULL_KEYS:
