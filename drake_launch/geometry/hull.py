@@ -204,12 +204,9 @@ def _check_shells(shells, name: str, source: str) -> None:
                 f"out (shell {i}, volume {sh.volume:.4g} m^3): a hollow hull's inner surface "
                 "or a shell whose faces wind the wrong way; give outer surfaces alone, wound "
                 "counter-clockwise seen from outside")
-    b = np.array([sh.bounds for sh in shells])  # (n, 2, 3)
     for i in range(len(shells)):
         for j in range(i + 1, len(shells)):
-            if not (np.all(b[i, 0] < b[j, 1]) and np.all(b[j, 0] < b[i, 1])):
-                continue
-            shared = shared_volume(shells[i], shells[j])
+            shared = shared_volume(shells[i], shells[j])  # 0 at once when bounds do not meet
             if shared > OVERLAP_FRACTION * min(shells[i].volume, shells[j].volume):
                 raise MeshError(
                     f"{source}: mesh '{name}' has {len(shells)} closed shells, and shells {i} "
