@@ -14,6 +14,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from drake_launch.geometry.hull import HullMesh, load_hull_mesh, make_box_hull
 from drake_launch.geometry.panels import immersed_volume
+from drake_launch.scenario.mass import box_bounds
 from drake_launch.scenario.schema import Scenario
 
 
@@ -44,11 +45,8 @@ def _hull(path: str, name: str, lo, hi, panel) -> HullMesh:
 
 def make_layout(s: Scenario) -> Layout:
     m, p, r, sh, c = s.module, s.pontoon, s.ramp, s.ship, s.contact
-    module_hull = _hull(m.hull_mesh, "module", [0, -m.breadth / 2, 0],
-                        [m.length, m.breadth / 2, m.height], m.panel_size)
-    pontoon_hull = _hull(p.hull_mesh, "pontoon",
-                         [-p.length / 2, -p.breadth / 2, -p.height / 2],
-                         [p.length / 2, p.breadth / 2, p.height / 2], p.panel_size)
+    module_hull = _hull(m.hull_mesh, "module", *box_bounds(s, "module"), m.panel_size)
+    pontoon_hull = _hull(p.hull_mesh, "pontoon", *box_bounds(s, "pontoon"), p.panel_size)
     ramp_structure = make_box_hull("ramp_structure", [0, -r.breadth / 2, -r.structure_depth],
                                    [r.length, r.breadth / 2, 0.0], r.panel_size)
     ship_hull = _hull(sh.hull_mesh, "ship", [-sh.stern_length, -sh.beam / 2,

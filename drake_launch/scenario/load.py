@@ -607,7 +607,7 @@ def _check_bodies(s: Scenario, source: str) -> None:
                                 f"inequality of its principal moments): {s.ship.radii_of_gyration}")
     m = s.module
     if m.present and not m.hull_mesh:
-        lo, hi = (0.0, -m.breadth / 2, 0.0), (m.length, m.breadth / 2, m.height)
+        lo, hi = mass.box_bounds(s, "module")
         for i, axis in enumerate("xyz"):
             if not lo[i] <= m.center_of_mass[i] <= hi[i]:
                 raise ScenarioError(source, f"module.center_of_mass[{i}]",

@@ -72,16 +72,25 @@ def _mass_range(name: str):
     return field_meta(f"{name}.mass")
 
 
+def box_bounds(s, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) (3,) [m] of the box hull of ``name`` ('module' or 'pontoon') in its own
+    frame, as `model.layout` builds it: module M from its aft bottom edge on the centre
+    line, x along its length, z up (x in [0, length]); pontoon P centred."""
+    if name == "module":
+        m = s.module
+        return (np.array([0.0, -m.breadth / 2, 0.0]),
+                np.array([m.length, m.breadth / 2, m.height]))
+    p = s.pontoon
+    half = np.array([p.length, p.breadth, p.height]) / 2
+    return -half, half
+
+
 def check_box_bodies(s, source: str = "") -> None:
     """`check_mass_properties` of the module (when present) and the pontoon that have no
-    hull mesh: their boxes, in the frames of `model.layout` (module M from its aft
-    bottom edge, x along its length; pontoon P centred)."""
-    m, p = s.module, s.pontoon
-    if m.present and not m.hull_mesh:
-        size = np.array([m.length, m.breadth, m.height])
-        check_mass_properties(s, "module", box_vertices([0.0, -m.breadth / 2, 0.0], size),
-                              float(np.prod(size)), source)
-    if not p.hull_mesh:
-        size = np.array([p.length, p.breadth, p.height])
-        check_mass_properties(s, "pontoon", box_vertices(-0.5 * size, size),
-                              float(np.prod(size)), source)
+    hull mesh, over their boxes (`box_bounds`)."""
+    for name in ("module", "pontoon"):
+        if getattr(s, name).hull_mesh or (name == "module" and not s.module.present):
+            continue
+        lo, hi = box_bounds(s, name)
+        check_mass_properties(s, name, box_vertices(lo, hi - lo), float(np.prod(hi - lo)),
+                              source)
