@@ -1,4 +1,4 @@
-"""`NodeContact`: the LeafSystem of every node/patch contact pair (paper eqs. 6–9).
+"""`NodeContact`: the effect of every node/patch contact pair (paper eqs. 6–9).
 
 The pairs of a launch (`contact_pairs`): the module's bearing nodes on the ramp deck and on
 the ship's deck, and the ramp's end edge and the deck's edge at the hinge against the
@@ -11,9 +11,7 @@ import dataclasses
 import math
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RotationMatrix
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.contact.nodes import (
     ContactLaw,
@@ -23,12 +21,7 @@ from drake_launch.contact.nodes import (
     NodeSet,
     Patch,
 )
-from drake_launch.forces.ports import (
-    declare_force_outputs,
-    declare_pose_inputs,
-    pose_arrays,
-    velocity_arrays,
-)
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import Column, Record, SummaryInput, peak
 
 #: Entries of the `contact_summary` output port, in order.
@@ -112,19 +105,13 @@ def contact_pairs(layout, s, module_i: int, ramp_i: int, ship_i: int):
     ]
 
 
-class NodeContact(LeafSystem):
+class NodeContact(Effect):
     """Node contact between the module and the ramp and ship decks.
 
-    Input ports:
-        body_poses: the plant's X_WB.
-        body_spatial_velocities: the plant's V_WB.
-
-    Output ports:
-        spatial_force: one ``ExternallyAppliedSpatialForce`` per body involved (at Bo,
-            moment about Bo, in W); node-body and patch-body reactions are equal and
-            opposite.
-        wrenches: the same, [m_Bo; f] per body of ``body_indices`` in turn (W).
-        contact_summary: vector with the entries of ``SUMMARY_FIELDS``.
+    Reads: the bodies' poses and velocities. Result: the kernel's `ContactResult`.
+    Wrenches: [m_Bo; f] per body of ``body_indices`` (W); node-body and patch-body
+    reactions are equal and opposite. Output ``contact_summary``: the entries of
+    ``SUMMARY_FIELDS``.
 
     Records: the `CONTACT_COLUMNS` of `contact_summary`; summary: the end of the last ramp
     contact and the peak contact force (`contact_summary`).
@@ -135,32 +122,15 @@ class NodeContact(LeafSystem):
 
     def __init__(self, pairs: list[ContactPair], law: ContactLaw, module_index: int,
                  ramp_index: int, ship_index: int):
-        super().__init__()
         self.model = ContactModel(pairs, law)
         self.pairs = self.model.pairs
         self.law = law
         self.module_index = module_index
         self.ramp_index = ramp_index
         self.ship_index = ship_index
-        self.body_indices = self.model.body_indices
-        self._poses, self._vels = declare_pose_inputs(self)
-        prereq = [self.input_port_ticket(self._poses.get_index()),
-                  self.input_port_ticket(self._vels.get_index())]
-        # Both outputs read one cached evaluation of the kernel.
-        self._cache = self.DeclareCacheEntry(
-            "contact", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
-            prerequisites_of_calc=set(prereq))
-        declare_force_outputs(self, self.body_indices, self.calc_wrenches,
-                              [self._cache.ticket()])
-        self.DeclareVectorOutputPort(
-            "contact_summary", BasicVector(len(SUMMARY_FIELDS)), self._calc_summary,
-            prerequisites_of_calc={self._cache.ticket()},
-        )
-        nb = len(self.body_indices)
-        self._R = np.zeros((nb, 3, 3))
-        self._p = np.zeros((nb, 3))
-        self._w = np.zeros((nb, 3))
-        self._v = np.zeros((nb, 3))
+        self.body_indices = tuple(self.model.body_indices)
+        self._bodies = np.array(self.body_indices, np.int64)
+        self.outputs = {"contact_summary": len(SUMMARY_FIELDS)}
         self.records = (Record("contact_summary", CONTACT_COLUMNS, summary=contact_summary),)
         # What `summary` adds up: the node masks of the pairs that involve the ramp (the
         # ship).
@@ -171,11 +141,10 @@ class NodeContact(LeafSystem):
         self._ramp_pairs = [m for m, bodies in masks if self.ramp_index in bodies]
         self._ship_pairs = [m for m, bodies in masks if self.ship_index in bodies]
 
-    def evaluate(self, poses, vels) -> ContactResult:
-        """Kernel results (`ContactModel.evaluate`) for the plant's poses and velocities."""
-        pose_arrays(poses, self.body_indices, self._R, self._p)
-        velocity_arrays(vels, self.body_indices, self._w, self._v)
-        return self.model.evaluate(self._R, self._p, self._w, self._v)
+    def evaluate(self, R, p, w, v) -> ContactResult:
+        """Kernel results (`ContactModel.evaluate`) for the poses R_WB, p_WBo and velocities
+        ω_WB, v_WBo (nb, 3) of the bodies of ``body_indices``."""
+        return self.model.evaluate(R, p, w, v)
 
     def summary(self, results) -> np.ndarray:
         """The `contact_summary` vector (SUMMARY_FIELDS) of kernel results."""
@@ -195,15 +164,17 @@ class NodeContact(LeafSystem):
         s[8] = pen.max() if pen.size else 0.0
         return s
 
-    def _calc_cache(self, context, value):
-        value.set_value(self.evaluate(self._poses.Eval(context), self._vels.Eval(context)))
+    def calc(self, ev) -> ContactResult:
+        return self.evaluate(*ev.pose(self._bodies), *ev.velocity(self._bodies))
 
-    def calc_wrenches(self, context) -> np.ndarray:
+    def wrenches(self, result: ContactResult) -> np.ndarray:
         """(nb, 6) [m_Bo; f] on each body of ``body_indices``, in W."""
-        return self._cache.Eval(context).wrench
+        return result.wrench
 
-    def _calc_summary(self, context, output):
-        output.SetFromVector(self.summary(self._cache.Eval(context)))
+    def output(self, name: str, result: ContactResult) -> np.ndarray:
+        if name == "contact_summary":
+            return self.summary(result)
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> NodeContactSpec | None:
@@ -216,11 +187,7 @@ class NodeContact(LeafSystem):
         ids = (model.index("module"), model.index("ramp"), model.index("ship"))
         return NodeContactSpec(law, tuple(contact_pairs(model.layout, s, *ids)), *ids)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: NodeContactSpec) -> NodeContact:
-        sys = builder.AddNamedSystem(NodeContact.NAME, NodeContact(
-            list(spec.pairs), spec.law, spec.module_index, spec.ramp_index, spec.ship_index))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        return sys
+    @classmethod
+    def build(cls, spec: NodeContactSpec, model) -> NodeContact:
+        return cls(list(spec.pairs), spec.law, spec.module_index, spec.ramp_index,
+                   spec.ship_index)

@@ -17,11 +17,8 @@ import dataclasses
 import math
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_launch.forces.ports import declare_force_outputs
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import Column, Record
 
 
@@ -49,63 +46,51 @@ def stop_torque(theta, theta_dot, lower, upper, k, c):
     return 0.0
 
 
-class RampStop(LeafSystem):
+class RampStop(Effect):
     """One-sided spring-damper stops at the ramp hinge's angle limits.
 
-    Input ports:
-        state: the plant's state vector [q; v].
-        body_poses: the plant's X_WB (for the hinge axis direction in W).
-
-    Output ports:
-        spatial_force: the stop moment on the ramp and its reaction on the ship, in W.
-        wrenches: the same, [m; f] on the ramp then on the ship.
-        stop_torque: vector [τ] about the hinge axis [N m] (positive lowers the free end).
+    Reads: the plant's state (θ, θ̇) and the ship's pose (the hinge axis in W).
+    Result: τ about the hinge axis [N m] (positive lowers the free end). Wrenches: the
+    stop moment on the ramp and its reaction on the ship, [m; f] in W. Output
+    ``stop_torque``: [τ].
 
     Records: ``ramp_stop_moment`` [N m] (`stop_torque`).
     """
 
     NAME = "ramp_stop"
     UPSTREAM = ()
+    outputs = {"stop_torque": 1}
 
-    def __init__(self, state_size, q_index, v_index, ramp_index, ship_index,
-                 lower, upper, k, c):
+    def __init__(self, q_index, v_index, ramp_index, ship_index, lower, upper, k, c):
         """Args:
-            state_size: nq + nv of the plant.
             q_index, v_index: the hinge's position and velocity entries in [q; v].
             ramp_index, ship_index: BodyIndex (int) of ramp and ship.
             lower, upper: θ_min, θ_max [rad]; k [N m/rad], c [N m s/rad]: stop law.
         """
-        super().__init__()
         self.q_index, self.v_index = q_index, v_index
         self.ramp_index, self.ship_index = ramp_index, ship_index
+        self.body_indices = (ramp_index, ship_index)
         self.lower, self.upper, self.k, self.c = lower, upper, k, c
-        self._state = self.DeclareVectorInputPort("state", BasicVector(state_size))
-        self._poses = self.DeclareAbstractInputPort("body_poses",
-                                                    AbstractValue.Make([RigidTransform()]))
-        prereq = [self.input_port_ticket(self._state.get_index()),
-                  self.input_port_ticket(self._poses.get_index())]
-        declare_force_outputs(self, [ramp_index, ship_index], self.calc_wrenches, prereq)
-        self.DeclareVectorOutputPort("stop_torque", BasicVector(1), self._calc_torque,
-                                     prerequisites_of_calc=set(prereq))
         self.records = (Record("stop_torque", (STOP_MOMENT,)),)
 
-    def _torque(self, context):
-        x = self._state.Eval(context)
+    def calc(self, ev) -> float:
+        x = ev.x
         return stop_torque(x[self.q_index], x[self.v_index], self.lower, self.upper,
-                           self.k, self.c)
+                           self.k, self.c), ev.R_WB[self.ship_index][:, 1]
 
-    def calc_wrenches(self, context) -> np.ndarray:
-        """Rows [m; f] on the ramp and on the ship (W): ±τ along the hinge axis."""
+    def wrenches(self, result) -> np.ndarray:
+        """Rows [m; f] on the ramp and on the ship (W): ±τ along the hinge axis y_S."""
+        tau, axis_W = result
         W = np.zeros((2, 6))
-        tau = self._torque(context)
         if tau != 0.0:
-            axis_W = self._poses.Eval(context)[self.ship_index].GetAsMatrix34()[:, 1]  # y_S
             W[0, :3] = tau * axis_W
             W[1, :3] = -W[0, :3]
         return W
 
-    def _calc_torque(self, context, output):
-        output.SetAtIndex(0, self._torque(context))
+    def output(self, name: str, result) -> np.ndarray:
+        if name == "stop_torque":
+            return np.array([result[0]])
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> RampStopSpec | None:
@@ -116,17 +101,11 @@ class RampStop(LeafSystem):
         return RampStopSpec(math.radians(r.min_angle_deg), math.radians(r.max_angle_deg),
                             r.stop_stiffness, r.stop_damping)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: RampStopSpec) -> RampStop:
-        """Wire a stop on the plant's revolute joint `ramp_hinge` between `ramp` and `ship`."""
+    @classmethod
+    def build(cls, spec: RampStopSpec, model) -> RampStop:
+        """A stop on the plant's revolute joint `ramp_hinge` between `ramp` and `ship`."""
+        plant = model.plant
         hinge = plant.GetJointByName("ramp_hinge")
-        sys = builder.AddNamedSystem(
-            RampStop.NAME,
-            RampStop(plant.num_multibody_states(), hinge.position_start(),
-                     plant.num_positions() + hinge.velocity_start(),
-                     int(hinge.child_body().index()), int(hinge.parent_body().index()),
-                     spec.lower, spec.upper, spec.stiffness, spec.damping),
-        )
-        builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        return sys
+        return cls(hinge.position_start(), plant.num_positions() + hinge.velocity_start(),
+                   int(hinge.child_body().index()), int(hinge.parent_body().index()),
+                   spec.lower, spec.upper, spec.stiffness, spec.damping)

@@ -22,10 +22,9 @@ from typing import NamedTuple
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.systems.framework import LeafSystem
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import cross3
-from drake_launch.forces.ports import declare_force_outputs, declare_pose_inputs
 from drake_launch.model.layout import X_WS_at_rest, initial_module_pose
 
 #: Natural frequency of the module held on its hook (critically damped) [Hz].
@@ -81,57 +80,49 @@ class HookTension(NamedTuple):
     p_WCo: np.ndarray  # carrier origin
 
 
-class ReleaseHook(LeafSystem):
+class ReleaseHook(Effect):
     """Tension-only hook on the module until the release time (module docstring).
 
-    Input ports:
-        body_poses, body_spatial_velocities: from the plant.
-
-    Output ports:
-        spatial_force: the wire tension on the module and its reaction on the carrier.
-        wrenches: the same as [m_Bo; f] rows, in W (`forces.ports.declare_force_outputs`).
+    Reads: the time, the module's and the carrier's poses and velocities. Wrenches: the
+    wire tension on the module and its reaction on the carrier, [m_Bo; f] rows in W.
     """
 
     NAME = "release_hook"
     UPSTREAM = ()
+    uses_time = True
 
     def __init__(self, module_index, carrier_index, p_MH_M, p_CA_C, release_time, k, c):
-        super().__init__()
         self.module_index, self.carrier_index = int(module_index), int(carrier_index)
+        self.body_indices = (self.module_index, self.carrier_index)
         self.p_MH = np.asarray(p_MH_M, float)
         self.p_CA = np.asarray(p_CA_C, float)
         self.release_time = float(release_time)
         self.k, self.c = float(k), float(c)
-        self._poses, self._vels = declare_pose_inputs(self)
-        declare_force_outputs(
-            self, [self.module_index, self.carrier_index], self.calc_wrenches,
-            [self.time_ticket(), self.input_port_ticket(self._poses.get_index()),
-             self.input_port_ticket(self._vels.get_index())])
-        self.records = ()
 
-    def tension(self, poses, vels) -> HookTension:
-        """The wire's tension and force (`HookTension`) for the plant's poses and
+    def tension(self, ev) -> HookTension:
+        """The wire's tension and force (`HookTension`) at the evaluation's poses and
         velocities."""
-        Xm, Xc = poses[self.module_index], poses[self.carrier_index]
-        Vm, Vc = vels[self.module_index], vels[self.carrier_index]
-        Rm, pm = Xm.rotation().matrix(), Xm.translation()
-        Rc, pc = Xc.rotation().matrix(), Xc.translation()
+        m, c = self.module_index, self.carrier_index
+        # Column-major, as Drake's RotationMatrix.matrix() gives them: numpy's product then
+        # sums in the same order as it always did (the last bits of the force).
+        Rm, pm = np.asfortranarray(ev.R_WB[m]), ev.p_WBo[m]
+        Rc, pc = np.asfortranarray(ev.R_WB[c]), ev.p_WBo[c]
         p_h = Rm @ self.p_MH + pm
         p_a = Rc @ self.p_CA + pc
         x_c = Rc[:, 0]
-        v_h = Vm.translational() + cross3(Vm.rotational(), p_h - pm)
-        v_a = Vc.translational() + cross3(Vc.rotational(), p_h - pc)
+        v_h = ev.v_WBo[m] + cross3(ev.w_WB[m], p_h - pm)
+        v_a = ev.v_WBo[c] + cross3(ev.w_WB[c], p_h - pc)
         delta = (p_h - p_a) @ x_c
         ddelta = (v_h - v_a) @ x_c
         T = max(0.0, self.k * delta + self.c * ddelta)
         return HookTension(T, -T * x_c, p_h, pm, pc)
 
-    def calc_wrenches(self, context) -> np.ndarray:
+    def calc(self, ev) -> np.ndarray:
         """Rows [m_Bo; f] on the module and on the carrier (W); zero once released."""
         W = np.zeros((2, 6))
-        if context.get_time() >= self.release_time:
+        if ev.t >= self.release_time:
             return W
-        T, f, p_h, pm, pc = self.tension(self._poses.Eval(context), self._vels.Eval(context))
+        T, f, p_h, pm, pc = self.tension(ev)
         if T > 0.0:
             W[0, :3], W[0, 3:] = cross3(p_h - pm, f), f
             W[1, :3], W[1, 3:] = cross3(p_h - pc, -f), -f
@@ -145,12 +136,7 @@ class ReleaseHook(LeafSystem):
             return None
         return hook_spec(s, model)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: ReleaseHookSpec) -> ReleaseHook:
-        sys = builder.AddNamedSystem(ReleaseHook.NAME, ReleaseHook(
-            spec.module_index, spec.carrier_index, spec.p_MH_M, spec.p_CA_C,
-            spec.release_time, spec.stiffness, spec.damping))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        return sys
+    @classmethod
+    def build(cls, spec: ReleaseHookSpec, model) -> ReleaseHook:
+        return cls(spec.module_index, spec.carrier_index, spec.p_MH_M, spec.p_CA_C,
+                   spec.release_time, spec.stiffness, spec.damping)

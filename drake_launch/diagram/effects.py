@@ -1,9 +1,9 @@
-"""The effects of a launch, in the order the Diagram adds them (`forces/effect.py`).
+"""The effects of a launch, in the order the force host evaluates them (`forces/effect.py`).
 
-The order matters twice: an effect is added after the systems it is wired to (its
-``UPSTREAM``), and the force systems' wrenches are summed per body in this order (so a
-reordering changes the last bits of the forces). Adding an effect is one module with its
-``from_scenario``, ``AddToBuilder`` and records, and one line here.
+The order matters twice: an effect comes after the effects whose results it reads (its
+``UPSTREAM``), and the wrenches are summed per body in this order (so a reordering changes
+the last bits of the forces). Adding an effect is one module with its ``from_scenario``,
+``build``, ``calc`` and records, and one line here.
 """
 
 from __future__ import annotations
@@ -18,11 +18,9 @@ from drake_launch.hydro.linear_damping import ShipDamping
 from drake_launch.hydro.radiation import Radiation
 from drake_launch.hydro.slamming import Slamming
 from drake_launch.hydro.wetted import WettedSurface
-from drake_launch.waves.system import Waves
 from drake_launch.wind.system import Wind
 
 EFFECTS = (
-    Waves,  # the sea (still water too)
     WettedSurface,  # every hull clipped at the surface, shared by the panel forces
     Hydrostatics,  # eq. 3 + Froude-Krylov pressure
     PanelDrag,  # eqs. 4-5

@@ -1,16 +1,16 @@
 """`make_launch_diagram(scenario)`: the one function that builds the launch Diagram.
 
-It assembles and computes nothing itself: the plant (`model.plant.build_plant`), then each
-effect of `effects.EFFECTS` that its ``from_scenario`` finds present, the per-body wrench
-sum of the force systems (`forces.wrench_sum.WrenchSum`, feeding the plant's
-`applied_spatial_force` input only when there is no added-mass solve), the added-mass solve
-(`hydro.added_mass.AddedMass`, on the plant's `applied_generalized_force` input: its τ
-carries every force, so the plant is not handed the wrenches twice) and the recorder:
+It assembles and computes nothing itself: the plant (`model.plant.build_plant`), the sea
+(`waves.system.Waves`), one force host (`diagram.hull_forces.HullForces`) holding every
+effect of `effects.EFFECTS` that its ``from_scenario`` finds present and the inertia
+solve (`hydro.added_mass.AddedMass`, when there is added mass or a prescribed ship), and
+the recorder:
 
-    waves ─► wetted_surface ─► hydrostatics, panel_drag, slamming, wind ─┐
-    plant ─► node_contact, ramp_stop, release_hook, ship_damping ────────┴─► wrench_sum
-    wrench_sum ─► added_mass ─► plant (τ)   (no added mass: wrench_sum ─► plant)
-    every system's records ─► recorder
+    plant.state, waves ─► hull_forces (every effect, the per-body sum, the solve) ─► plant
+        (its τ on `applied_generalized_force` with a solve; else its `spatial_force`)
+    hull_forces' records, plant ─► recorder
+
+Users' own LeafSystems (``extra_forces``) feed the host (their `wrenches` or lists).
 """
 
 from __future__ import annotations
@@ -23,14 +23,15 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_launch.diagram.effects import EFFECTS
+from drake_launch.diagram.hull_forces import HullForces
 from drake_launch.diagram.inputs import check_inputs
 from drake_launch.diagram.recorder import LaunchRecorder
-from drake_launch.forces.wrench_sum import WrenchSum
 from drake_launch.hydro.added_mass import AddedMass
 from drake_launch.model.kinematics import ramp_angle
 from drake_launch.model.layout import X_WS_at_rest, initial_module_pose
 from drake_launch.model.plant import PlantModel, build_plant
 from drake_launch.scenario.schema import Scenario
+from drake_launch.waves.system import Waves
 
 
 @dataclasses.dataclass
@@ -39,8 +40,9 @@ class LaunchDiagram:
 
     model: PlantModel  # the plant, its bodies and the scenario's geometry
     diagram: object
-    systems: dict  # name -> LeafSystem (waves, wetted_surface, hydrostatics, ...)
-    force_ports: tuple = ()  # the `spatial_force` outputs of all forces (wrench sum first)
+    systems: dict  # name -> LeafSystem (waves, hull_forces, recorder, users' own)
+    effects: dict = dataclasses.field(default_factory=dict)  # name -> Effect (and the solve)
+    force_ports: tuple = ()  # the `spatial_force` outputs of all forces (the host's first)
 
     scenario = property(lambda self: self.model.scenario)
     layout = property(lambda self: self.model.layout)
@@ -55,10 +57,27 @@ class LaunchDiagram:
         return self.systems["waves"].field
 
     @property
+    def forces(self) -> HullForces:
+        """The force host (`diagram.hull_forces.HullForces`)."""
+        return self.systems[HullForces.NAME]
+
+    @property
     def ship_motion(self):
         """The ship's prescribed motion (`ship.motion.ShipMotion`), or None."""
-        am = self.systems.get("added_mass")
+        am = self.effects.get("added_mass")
         return am.prescribed[1] if am is not None and am.prescribed is not None else None
+
+    def output(self, root_context, name: str):
+        """The value of the force host's output ``name`` (e.g. ``"wetted_surface.wetted_area"``,
+        ``"node_contact.wrenches"``, ``"spatial_force"``) at ``root_context``."""
+        host = self.forces
+        return host.GetOutputPort(name).Eval(host.GetMyContextFromRoot(root_context))
+
+    def result(self, root_context, effect: str):
+        """Effect ``effect``'s result (e.g. the ``WettedState`` of ``"wetted_surface"``,
+        the `ContactResult` of ``"node_contact"``) at ``root_context``."""
+        host = self.forces
+        return host.evaluate(host.GetMyContextFromRoot(root_context)).ev.results[effect]
 
     def body_index(self, name: str) -> int:
         return self.model.index(name)
@@ -121,33 +140,6 @@ class LaunchDiagram:
         return ramp_angle(self.model, plant_context)
 
 
-def _connect_forces(builder, plant, forces, to_plant: bool):
-    """Sum the force systems' `wrenches` per body in one `WrenchSum`; forces that come only
-    as `spatial_force` lists (a user's own) stay lists. With ``to_plant`` (no added-mass
-    solve, which otherwise hands the plant every force through τ) both feed the plant's
-    `applied_spatial_force`, through a multiplexer if more than one. Returns (wrench_sum or
-    None, the list-only systems, the multiplexer or None, the `spatial_force` ports of
-    all forces)."""
-    with_rows = [f for f in forces if hasattr(f, "wrench_body_indices")]
-    others = [f for f in forces if not hasattr(f, "wrench_body_indices")]
-    ports = [f.GetOutputPort("spatial_force") for f in others]
-    wrench_sum = WrenchSum.AddToBuilder(builder, with_rows) if with_rows else None
-    if wrench_sum is not None:
-        ports.insert(0, wrench_sum.GetOutputPort("spatial_force"))
-    mux = None
-    if not ports or not to_plant:
-        return wrench_sum, others, mux, tuple(ports)
-    if len(ports) == 1:
-        builder.Connect(ports[0], plant.get_applied_spatial_force_input_port())
-    else:
-        mux = builder.AddNamedSystem(
-            "force_multiplexer", ExternallyAppliedSpatialForceMultiplexer(len(ports)))
-        for i, port in enumerate(ports):
-            builder.Connect(port, mux.get_input_port(i))
-        builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
-    return wrench_sum, others, mux, tuple(ports)
-
-
 def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
                         record: bool = True) -> LaunchDiagram:
     """Build the launch Diagram for scenario ``s`` (see the module docstring).
@@ -158,8 +150,8 @@ def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
             whose `spatial_force` output (or `wrenches`, if it declares its outputs with
             `forces.ports.declare_force_outputs`) joins the others (a test load, a user's
             own force); ``bodies`` maps body names to the plant's bodies.
-        effects: the effect classes to add, in order (`forces/effect.py`); a user's own
-            effect joins as ``EFFECTS + (MyEffect,)``.
+        effects: the effect classes to evaluate, in order (`forces/effect.py`); a user's
+            own effect joins as ``EFFECTS + (MyEffect,)``.
         record: add the recorder (`run_launch` needs it; a linearisation does not want
             its one constant state, `recorder.py`).
     """
@@ -167,31 +159,40 @@ def make_launch_diagram(s: Scenario, extra_forces=(), effects=EFFECTS,
     builder = DiagramBuilder()
     model = build_plant(builder, s)
     plant = model.plant
-    systems = {}
+    waves = Waves.AddToBuilder(builder, plant, Waves.from_scenario(s, model))
+    objects = {}
     for effect in effects:
         spec = effect.from_scenario(s, model)
         if spec is not None:
-            upstream = {name: systems[name] for name in effect.UPSTREAM}
-            systems[effect.NAME] = effect.AddToBuilder(builder, plant, spec, **upstream)
-    for make in extra_forces:
-        extra = make(builder, plant, model.bodies)
-        systems[extra.get_name()] = extra
-    forces = [f for f in systems.values()
-              if hasattr(f, "wrench_body_indices") or f.HasOutputPort("spatial_force")]
-    # Outside `if forces`: a prescribed ship must be held on its path with every force off.
+            upstream = {name: objects[name] for name in effect.UPSTREAM}
+            objects[effect.NAME] = effect.build(spec, model, **upstream)
+    # Outside any effect: a prescribed ship must be held on its path with every force off.
     spec = AddedMass.from_scenario(s, model)
-    wrench_sum, others, mux, force_ports = _connect_forces(builder, plant, forces,
-                                                           to_plant=spec is None)
-    for sys_ in (wrench_sum, mux):
-        if sys_ is not None:
-            systems[sys_.get_name()] = sys_
-    if spec is not None:
-        systems[AddedMass.NAME] = AddedMass.AddToBuilder(
-            builder, plant, spec, wrench_sum, others, systems.get("wetted_surface"),
-            systems["waves"])
+    solve = AddedMass.build(spec, model) if spec is not None else None
+    extras = [make(builder, plant, model.bodies) for make in extra_forces]
+    host = HullForces.AddToBuilder(builder, plant, list(objects.values()), waves, solve,
+                                   extras)
+    systems = {Waves.NAME: waves, HullForces.NAME: host}
+    systems.update({f.get_name(): f for f in extras})
+    lists = [f.GetOutputPort("spatial_force") for f in extras
+             if not hasattr(f, "wrench_body_indices")]
+    force_ports = (host.get_spatial_force_output_port(), *lists)
+    if solve is not None:
+        objects[AddedMass.NAME] = solve
+        builder.Connect(host.get_generalized_force_output_port(),
+                        plant.get_applied_generalized_force_input_port())
+    elif len(force_ports) == 1:
+        builder.Connect(force_ports[0], plant.get_applied_spatial_force_input_port())
+    else:
+        mux = builder.AddNamedSystem(
+            "force_multiplexer", ExternallyAppliedSpatialForceMultiplexer(len(force_ports)))
+        for i, port in enumerate(force_ports):
+            builder.Connect(port, mux.get_input_port(i))
+        builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
+        systems["force_multiplexer"] = mux
     if record:
-        systems[LaunchRecorder.NAME] = LaunchRecorder.AddToBuilder(builder, plant, systems)
+        systems[LaunchRecorder.NAME] = LaunchRecorder.AddToBuilder(builder, plant, host)
     diagram = builder.Build()
     diagram.set_name("drake_launch")
-    return LaunchDiagram(model=model, diagram=diagram, systems=systems,
+    return LaunchDiagram(model=model, diagram=diagram, systems=systems, effects=objects,
                          force_ports=force_ports)

@@ -159,15 +159,13 @@ class LaunchRecorder(LeafSystem):
             self.diag[n].append(np.array(port.Eval(context)))
 
     @staticmethod
-    def AddToBuilder(builder, plant, systems: dict) -> LaunchRecorder:
-        """Add the recorder and connect the plant and every record of ``systems``
-        (name → system with a ``records`` tuple)."""
+    def AddToBuilder(builder, plant, host) -> LaunchRecorder:
+        """Add the recorder and connect the plant and every record of the force host
+        ``host`` (`diagram.hull_forces.HullForces.record_ports`)."""
         ports, records = {}, []
-        for name, sys_ in systems.items():
-            for rec in getattr(sys_, "records", ()):
-                key = f"{name}.{rec.port}"
-                ports[key] = sys_.GetOutputPort(rec.port)
-                records.append((key, name, rec))
+        for key, name, rec in host.record_ports():
+            ports[key] = host.GetOutputPort(key)
+            records.append((key, name, rec))
         recorder = builder.AddNamedSystem(LaunchRecorder.NAME, LaunchRecorder(
             plant, {k: p.size() for k, p in ports.items()}, records))
         builder.Connect(plant.get_state_output_port(), recorder.GetInputPort("state"))

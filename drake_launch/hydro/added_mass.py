@@ -67,10 +67,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable, JointIndex
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from drake_launch.forces.kernels import cross, cross3
 from drake_launch.forces.records import Column, Record
@@ -79,7 +76,6 @@ from drake_launch.hydro.reference import AddedMassHull, scenario_added_mass_hull
 from drake_launch.model.layout import X_WS_at_rest
 from drake_launch.ship.motion import ShipMotion
 from drake_launch.ship.rao import read_rao_table
-from drake_launch.waves.field import WaveSnapshot
 from drake_launch.waves.sea import wave_field_for
 
 
@@ -225,29 +221,16 @@ def _solve_kernel(M, tau_rigid, tau_plant, v, J_all, wrenches, wrench_rows, w_sl
     return vdot, M @ vdot - tau_plant, diag
 
 
-class AddedMass(LeafSystem):
-    """Added mass of every hull as inertia (module docstring).
+class AddedMass:
+    """Added mass of every hull as inertia (module docstring): the inertia solve the
+    force host (`diagram/hull_forces.py`) calls with the net wrench on every body.
 
-    Input ports:
-        state: the plant's [q; v].
-        body_wrenches: the net [m_Bo; f] (W) on each body of ``wrench_bodies`` from the
-            force systems (`forces.wrench_sum.WrenchSum`), if any.
-        applied_spatial_force: the spatial forces of any other system on the plant (a
-            user's own), if ``other_forces``.
-        wetted_area: wetted area of each hull [m²] (from `WettedSurface`).
-        wetted_centroid: centroid of each hull's wetted area in W, 3 per hull [m] (from
-            `WettedSurface`).
-        wave_field: ``WaveSnapshot`` from `Waves` (the water's acceleration).
+    Every force on the bodies besides gravity and joint damping must reach the solve (τ_F
+    of the module docstring is their sum): the plant receives τ alone, so a force not
+    summed by the host does not act.
 
-    Every force on the bodies besides gravity and joint damping must reach this system
-    through one of those ports (τ_F of the module docstring is their sum): the plant
-    receives τ alone, so a force not wired here does not act. `make_launch_diagram` wires
-    every force system and every ``extra_forces`` system here.
-
-    Output ports:
-        generalized_force: τ for the plant's `applied_generalized_force` input [nv]: with
-            it, and no `applied_spatial_force`, the plant's v̇ is the solve's.
-        added_mass: diag(A_k) of each hull in turn (6 per hull; [rot; trans], body axes).
+    Outputs (on the host): ``added_mass``, diag(A_k) of each hull in turn (6 per hull;
+    [rot; trans], body axes); the host's `generalized_force` is the solution's τ.
 
     Records: the module's current added mass ``module_added_mass_x_M, _y_M, _z_M`` [kg]
     and pitch added inertia ``module_added_inertia_y_M`` [kg m²] (module axes).
@@ -255,64 +238,26 @@ class AddedMass(LeafSystem):
 
     NAME = "added_mass"
 
-    def __init__(self, plant, hulls: list[AddedMassHull], n_areas: int, prescribed=None,
-                 wrench_bodies=(), other_forces: bool = False, kirchhoff: bool = False):
+    def __init__(self, plant, hulls: list[AddedMassHull], prescribed=None,
+                 kirchhoff: bool = False):
         """``prescribed``: None, or (floating body, motion with ``state(t) -> (X_WB, V, A)``,
-        ω_n) for a body whose motion is imposed. ``wrench_bodies``: the body order of the
-        `body_wrenches` input (none: no such input). ``other_forces``: declare the
-        `applied_spatial_force` list input for forces that come as lists only.
-        ``kirchhoff``: the full Kirchhoff terms (module docstring)."""
-        super().__init__()
+        ω_n) for a body whose motion is imposed. ``kirchhoff``: the full Kirchhoff terms
+        (module docstring)."""
         self.plant = plant
         self.hulls = list(hulls)
         self.prescribed = prescribed
-        self._ctx = plant.CreateDefaultContext()
-        nx, nv = plant.num_multibody_states(), plant.num_velocities()
-        self.nv = nv
-        self._state = self.DeclareVectorInputPort("state", BasicVector(nx))
-        inputs = [self._state]
-        rows = [int(i) for i in wrench_bodies]
-        self._wrenches = None
-        if rows:
-            self._wrenches = self.DeclareVectorInputPort("body_wrenches",
-                                                         BasicVector(6 * len(rows)))
-            inputs.append(self._wrenches)
-        self._forces = None
-        if other_forces:
-            self._forces = self.DeclareAbstractInputPort(
-                "applied_spatial_force", AbstractValue.Make([ExternallyAppliedSpatialForce()]))
-            inputs.append(self._forces)
+        # Its acceleration is a function of time (still water leaves no input that
+        # depends on time).
+        self.uses_time = prescribed is not None
+        self._ctx = plant.CreateDefaultContext()  # for `current` and `solve_state`
+        self.nv = plant.num_velocities()
         self.kirchhoff = bool(kirchhoff)
-        self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
-        self._centroids = self.DeclareVectorInputPort("wetted_centroid",
-                                                      BasicVector(3 * n_areas))
-        self._waves = self.DeclareAbstractInputPort(
-            "wave_field", AbstractValue.Make(WaveSnapshot.model()))
-        inputs += [self._areas, self._centroids, self._waves]
-        prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
-        if prescribed is not None:  # its acceleration is a function of time (still water
-            prereq.add(self.time_ticket())  # leaves no input that depends on time)
-        # One solve feeds both outputs: the recorder's read of `added_mass` at a step end
-        # is the cached by-product of the solve the step evaluated there.
-        self._solution = self.DeclareCacheEntry(
-            "solution", ValueProducer(lambda: AbstractValue.Make(()), self._calc_solution),
-            prerequisites_of_calc=prereq)
-        ticket = {self._solution.ticket()}
-        self.DeclareVectorOutputPort("generalized_force", BasicVector(nv),
-                                     self.CalcGeneralizedForce, prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("added_mass", BasicVector(6 * len(self.hulls)),
-                                     self._calc_diag, prerequisites_of_calc=ticket)
         self._world = plant.world_frame()
         self._frames = {}
         self._zero = np.zeros(3)
-        # Bodies welded to the world (a held ship) have a zero Jacobian: their wrenches
-        # are left out.
-        self._moving = [(r, b) for r, b in enumerate(rows)
-                        if np.any(plant.CalcJacobianSpatialVelocity(
-                            self._ctx, JacobianWrtVariable.kV, self._frame(b), self._zero,
-                            self._world, self._world))]
         # Joint damping (the plant applies it itself): it must enter the solve too, or it
         # would act on the rigid inertia alone. D v with D diagonal over the velocities.
+        nv = self.nv
         self._damping = np.zeros(nv)
         for i in range(plant.num_joints()):
             j = plant.get_joint(JointIndex(i))
@@ -321,27 +266,19 @@ class AddedMass(LeafSystem):
                     j.default_damping_vector()
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(-1, 3)
         self._A_C = np.array([h.A_C0 for h in self.hulls], float).reshape(-1, 6, 6)
-        # What `solve` gathers each evaluation: the Jacobian of every body that carries a
-        # wrench or a hull (one slot each), and per hull its body, pose and bias.
-        nh = len(self.hulls)
-        jac_bodies = list(dict.fromkeys([b for _, b in self._moving]
-                                        + [int(h.body_index) for h in self.hulls]))
-        self._jac_frames = [self._frame(b) for b in jac_bodies]
-        self._J_all = np.zeros((len(jac_bodies), 6, nv))
-        self._moving_rows = np.array([r for r, _ in self._moving], np.int64)
-        self._moving_slots = np.array([jac_bodies.index(b) for _, b in self._moving],
-                                      np.int64)
-        self._hull_slots = np.array([jac_bodies.index(int(h.body_index)) for h in self.hulls],
-                                    np.int64)
-        self._hull_bodies = [self._body(h.body_index) for h in self.hulls]
+        self._hull_index = np.array([int(h.body_index) for h in self.hulls], np.int64)
         self._hull_frames = [self._frame(h.body_index) for h in self.hulls]
         self._area_index = np.array([h.area_index for h in self.hulls], np.int64)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
+        nh = len(self.hulls)
         self._X = np.zeros((nh, 3, 4))
         self._bias = np.zeros((nh, 6))
         self._no_wrench = np.zeros((0, 6))
         self._no_rows = np.zeros(0, np.int64)
         self._no_vdot = np.zeros(6)
+        self._no_areas = np.zeros(1)
+        self._no_centroids = np.zeros(3)
+        self.outputs = {"added_mass": 6 * nh}
         names = [h.name for h in self.hulls]
         self.records = ()
         if "module" in names:
@@ -353,6 +290,30 @@ class AddedMass(LeafSystem):
                     ("module_added_mass_z_M", "kg", "module's heave added mass, z_M", 5),
                     ("module_added_inertia_y_M", "kg m^2", "module's pitch added inertia",
                      1)))),)
+        self.bind(())
+
+    def bind(self, wrench_bodies):
+        """Take the body order of the net wrenches the host hands `solve`
+        (``wrench_bodies``: BodyIndex as int, row order)."""
+        plant = self.plant
+        rows = [int(i) for i in wrench_bodies]
+        # Bodies welded to the world (a held ship) have a zero Jacobian: their wrenches
+        # are left out.
+        self._moving = [(r, b) for r, b in enumerate(rows)
+                        if np.any(plant.CalcJacobianSpatialVelocity(
+                            self._ctx, JacobianWrtVariable.kV, self._frame(b), self._zero,
+                            self._world, self._world))]
+        # What `solve` gathers each evaluation: the Jacobian of every body that carries a
+        # wrench or a hull (one slot each), and per hull its body, pose and bias.
+        jac_bodies = list(dict.fromkeys([b for _, b in self._moving]
+                                        + [int(h.body_index) for h in self.hulls]))
+        self._jac_frames = [self._frame(b) for b in jac_bodies]
+        self._J_all = np.zeros((len(jac_bodies), 6, self.nv))
+        self._moving_rows = np.array([r for r, _ in self._moving], np.int64)
+        self._moving_slots = np.array([jac_bodies.index(b) for _, b in self._moving],
+                                      np.int64)
+        self._hull_slots = np.array([jac_bodies.index(int(h.body_index)) for h in self.hulls],
+                                    np.int64)
 
     def _body(self, body_index):
         return self._frame(body_index).body()
@@ -400,17 +361,16 @@ class AddedMass(LeafSystem):
         start = body.floating_velocities_start_in_v()
         return slice(start, start + 6), A_p + 2.0 * wn * dV + wn * wn * e
 
-    def solve(self, x, wrenches, areas, centroids, t=0.0, waves=None,
-              forces=()) -> AddedMassSolution:
+    def solve(self, ev, wrenches, forces=()) -> AddedMassSolution:
         """The accelerations with added mass (and the prescribed motion, if any), the
         generalized force that yields them and the hulls' current added mass
-        (`AddedMassSolution`).
+        (`AddedMassSolution`), at the host's `Evaluation` ``ev`` (its plant context holds
+        the state).
 
-        ``wrenches``: (n, 6) net [m_Bo; f] in W on the bodies of ``wrench_bodies`` (or
-        None); ``forces``: any other ExternallyAppliedSpatialForce list."""
-        plant, ctx = self.plant, self._ctx
-        plant.SetPositionsAndVelocities(ctx, x)
-        v = np.asarray(x[plant.num_positions():], float)
+        ``wrenches``: (n, 6) net [m_Bo; f] in W on the bodies given to `bind` (or None);
+        ``forces``: any other ExternallyAppliedSpatialForce list."""
+        plant, ctx = self.plant, ev.plant_context
+        v = np.asarray(ev.v, float)
         M = plant.CalcMassMatrix(ctx)
         # What the plant adds itself: gravity and joint damping (and the bias C v it
         # accounts for); every other force reaches it through τ.
@@ -436,19 +396,27 @@ class AddedMass(LeafSystem):
         for slot, frame in enumerate(self._jac_frames):
             J_all[slot] = plant.CalcJacobianSpatialVelocity(ctx, kV, frame, self._zero,
                                                             self._world, self._world)
+        ws = ev.results.get("wetted_surface")
+        if ws is not None:
+            areas, centroids = ws.wetted_area, ws.wetted_centroid.ravel()
+        else:
+            areas, centroids = self._no_areas, self._no_centroids
         areas = np.asarray(areas, float)
         X_all, bias = self._X, self._bias
+        waves = ev.waves
         water = waves is not None and not waves.is_still
         for k, h in enumerate(self.hulls):
             if areas[h.area_index] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
                 continue
-            X = X_all[k] = plant.EvalBodyPoseInWorld(ctx, self._hull_bodies[k]).GetAsMatrix34()
+            i = self._hull_index[k]
+            R = ev.R_WB[i]
+            X_all[k, :, :3], X_all[k, :, 3] = R, ev.p_WBo[i]
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._hull_frames[k], h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
             if water and h.water_acceleration:
                 # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
-                p_cm = X[:, :3].copy() @ h.p_BoBcm_B + X[:, 3]
+                p_cm = R @ h.p_BoBcm_B + ev.p_WBo[i]
                 bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
         rows = self._moving_rows
         if wrenches is None:
@@ -456,7 +424,7 @@ class AddedMass(LeafSystem):
         if self.prescribed is None:
             s0, vdot_s = -1, self._no_vdot
         else:
-            ps, vdot_s = self.prescribed_acceleration(t, ctx)
+            ps, vdot_s = self.prescribed_acceleration(ev.t, ctx)
             s0 = ps.start
         return AddedMassSolution(*_solve_kernel(
             M, tau_rigid, tau_plant, v, J_all, wrenches, rows, self._moving_slots,
@@ -464,19 +432,10 @@ class AddedMass(LeafSystem):
             self._S0, self._p_cm, bias, self._A_C, self.kirchhoff, s0,
             np.asarray(vdot_s, float)))
 
-    def _calc_solution(self, context, value):
-        x = self._state.Eval(context)
-        forces = self._forces.Eval(context) if self._forces is not None else ()
-        W = self._wrenches.Eval(context).reshape(-1, 6) if self._wrenches is not None else None
-        value.set_value(self.solve(x, W, self._areas.Eval(context),
-                                   self._centroids.Eval(context), context.get_time(),
-                                   self._waves.Eval(context), forces))
-
-    def CalcGeneralizedForce(self, context, output):
-        output.SetFromVector(self._solution.Eval(context).tau)
-
-    def _calc_diag(self, context, output):
-        output.SetFromVector(self._solution.Eval(context).diag.ravel())
+    def output(self, name: str, solution: AddedMassSolution) -> np.ndarray:
+        if name == "added_mass":
+            return solution.diag.ravel()
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> AddedMassSpec | None:
@@ -496,40 +455,6 @@ class AddedMass(LeafSystem):
             return None
         return AddedMassSpec(hulls, prescribed, s.hydrodynamics.kirchhoff_munk)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: AddedMassSpec, wrench_sum, other_forces,
-                     wetted_surface, waves) -> AddedMass:
-        """Wire the system. ``wrench_sum``: the `WrenchSum` of the force systems (or None);
-        ``other_forces``: systems whose forces come only as `spatial_force` lists (a
-        user's own). ``wetted_surface`` may be None when there are no hulls (prescribed
-        motion only)."""
-        from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer
-        from pydrake.systems.primitives import ConstantVectorSource
-
-        n_areas = len(wetted_surface.bodies) if wetted_surface is not None else 1
-        sys = builder.AddNamedSystem(AddedMass.NAME, AddedMass(
-            plant, list(spec.hulls), n_areas, spec.prescribed,
-            wrench_sum.body_indices if wrench_sum is not None else (), bool(other_forces),
-            spec.kirchhoff))
-        builder.Connect(plant.get_state_output_port(), sys.GetInputPort("state"))
-        if wrench_sum is not None:
-            builder.Connect(wrench_sum.GetOutputPort("body_wrenches"),
-                            sys.GetInputPort("body_wrenches"))
-        if other_forces:
-            mux = builder.AddNamedSystem(
-                "added_mass_other_forces",
-                ExternallyAppliedSpatialForceMultiplexer(len(other_forces)))
-            for i, f in enumerate(other_forces):
-                builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
-            builder.Connect(mux.get_output_port(), sys.GetInputPort("applied_spatial_force"))
-        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
-        if wetted_surface is not None:
-            for name in ("wetted_area", "wetted_centroid"):
-                builder.Connect(wetted_surface.GetOutputPort(name), sys.GetInputPort(name))
-        else:
-            for name, n in (("wetted_area", 1), ("wetted_centroid", 3)):
-                zero = builder.AddSystem(ConstantVectorSource(np.zeros(n)))
-                builder.Connect(zero.get_output_port(), sys.GetInputPort(name))
-        builder.Connect(sys.GetOutputPort("generalized_force"),
-                        plant.get_applied_generalized_force_input_port())
-        return sys
+    @classmethod
+    def build(cls, spec: AddedMassSpec, model) -> AddedMass:
+        return cls(model.plant, list(spec.hulls), spec.prescribed, spec.kirchhoff)

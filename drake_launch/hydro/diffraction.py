@@ -31,12 +31,10 @@ import warnings
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_launch.forces.ports import declare_force_outputs, declare_pose_inputs, pose_arrays
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import module_force_record
-from drake_launch.waves.field import WaveField, WaveSnapshot
+from drake_launch.waves.field import WaveField
 from drake_launch.waves.sea import wave_field_for
 
 
@@ -132,28 +130,24 @@ def diffraction_sum(c, kx, ky, omega, beta, t, d0, d1, psi, dirs, G):
     return out
 
 
-class Diffraction(LeafSystem):
+class Diffraction(Effect):
     """Diffraction force of the waves on each BEM hull (module docstring).
 
-    Input ports:
-        body_poses: the plant's X_WB.
-        wetted_area: wetted area of each hull [m²] (`WettedSurface`).
-        wave_field: ``WaveSnapshot`` from `Waves`.
-
-    Output ports:
-        spatial_force, wrenches: the force on each hull's body (at Bo, in W).
+    Reads: the time, the hulls' poses and the `WettedSurface` result's wetted areas.
+    Wrenches: the force on each hull's body, [m_Bo; f] in W.
 
     Records: ``module_diffraction_force_x, _y, _z`` [N] (W).
     """
 
     NAME = "diffraction"
-    UPSTREAM = ("wetted_surface", "waves")
+    UPSTREAM = ("wetted_surface",)
+    uses_time = True
 
     def __init__(self, hulls, n_areas: int, field: WaveField):
-        super().__init__()
         self.hulls = list(hulls)
         self.field = field
-        self.body_indices = [h.body_index for h in self.hulls]
+        self.body_indices = tuple(h.body_index for h in self.hulls)
+        self._bodies = np.array(self.body_indices, np.int64)
         nh = len(self.hulls)
         # F̂ at the components' frequencies, directions sorted into [0, 2π) for the kernel.
         self._dirs, self._G = [], []
@@ -171,21 +165,12 @@ class Diffraction(LeafSystem):
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(nh, 3)
         self._S0 = np.array([h.S0 for h in self.hulls])
         self._area = np.array([h.area_index for h in self.hulls], int)
-        self._R = np.zeros((nh, 3, 3))
-        self._p = np.zeros((nh, 3))
         # The kernel is compiled (or loaded) here, with the build: a run first calls it
         # only once the waves' start-up ramp and the hull's wetting let a force through,
         # which would put the compilation inside the timed simulation.
         for k in range(nh):
             diffraction_sum(self._c, field.kx, field.ky, field.omega, self._beta, 0.0, 0.0,
                             0.0, 0.0, self._dirs[k], self._G[k])
-        self._poses, _ = declare_pose_inputs(self, with_velocities=False)
-        self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
-        self._waves = self.DeclareAbstractInputPort(
-            "wave_field", AbstractValue.Make(WaveSnapshot.model()))
-        prereq = [self.input_port_ticket(p.get_index())
-                  for p in (self._poses, self._areas, self._waves)]
-        declare_force_outputs(self, self.body_indices, self.calc_wrenches, prereq)
         self.records = module_force_record([h.name for h in self.hulls], "diffraction",
                                            "BEM diffraction force")
 
@@ -207,18 +192,20 @@ class Diffraction(LeafSystem):
                                              self._dirs[k], self._G[k])
         return out
 
-    def calc_wrenches(self, context) -> np.ndarray:
-        """(nh, 6) [m_Bo; f] in W."""
-        pose_arrays(self._poses.Eval(context), self.body_indices, self._R, self._p)
-        F_B = self.body_forces(context.get_time(), self._R, self._p,
-                               self._areas.Eval(context))
+    def wrenches_of(self, t, R_WB, p_WBo, areas) -> np.ndarray:
+        """(nh, 6) [m_Bo; f] in W at time t for the hulls' poses and wetted areas."""
+        F_B = self.body_forces(t, R_WB, p_WBo, areas)
         W = np.zeros_like(F_B)
         for k in range(len(self.hulls)):
-            R = self._R[k]
+            R = R_WB[k]
             m, f = R @ F_B[k, :3], R @ F_B[k, 3:]
             W[k, :3] = m + np.cross(R @ self._p_cm[k], f)
             W[k, 3:] = f
         return W
+
+    def calc(self, ev) -> np.ndarray:
+        R, p = ev.pose(self._bodies)
+        return self.wrenches_of(ev.t, R, p, ev.results["wetted_surface"].wetted_area)
 
     @staticmethod
     def from_scenario(s, model) -> DiffractionSpec | None:
@@ -233,13 +220,7 @@ class Diffraction(LeafSystem):
             warn_beyond_bem_frequencies(h, field)
         return DiffractionSpec(tuple(hulls)) if hulls else None
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: DiffractionSpec, wetted_surface,
-                     waves) -> Diffraction:
-        sys = builder.AddNamedSystem(Diffraction.NAME, Diffraction(
-            list(spec.hulls), len(wetted_surface.bodies), waves.field))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
-                        sys.GetInputPort("wetted_area"))
-        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
-        return sys
+    @classmethod
+    def build(cls, spec: DiffractionSpec, model, wetted_surface) -> Diffraction:
+        field = model.cached("wave_field", lambda: wave_field_for(model.scenario))
+        return cls(list(spec.hulls), len(wetted_surface.bodies), field)

@@ -16,16 +16,12 @@ import dataclasses
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import LeafSystem
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import add_wrench, dot, point_velocity, sub, vec
-from drake_launch.forces.ports import declare_force_outputs, velocity_arrays
 from drake_launch.forces.records import module_force_record
 from drake_launch.geometry.panels import interpolate_on_panels
 from drake_launch.hydro.wetted import WettedState
-from drake_launch.waves.field import WaveSnapshot
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,52 +72,32 @@ def _drag_kernel(c, n, area, u, panel_body, w_WB, v_WBo, p_WBo, rho, CF, CP):
     return wrench
 
 
-class PanelDrag(LeafSystem):
+class PanelDrag(Effect):
     """Friction and pressure drag on each hull.
 
-    Input ports:
-        wetted_surface: ``WettedState`` from `WettedSurface`.
-        body_spatial_velocities: the plant's V_WB.
-        wave_field: ``WaveSnapshot`` (the water velocity at the panel centroids).
-
-    Output ports:
-        spatial_force: one ``ExternallyAppliedSpatialForce`` per wetted hull, at Bo, in W.
-        wrenches: [m_Bo; f] of each hull in turn (6 per hull, W), for the records.
+    Reads: the `WettedSurface` result, the hulls' velocities and the sea (the water
+    velocity at the panel centroids). Wrenches: [m_Bo; f] of each hull in turn (W).
 
     Records: ``module_drag_force_x, _y, _z`` [N] (W).
     """
 
     NAME = "panel_drag"
-    UPSTREAM = ("wetted_surface", "waves")
+    UPSTREAM = ("wetted_surface",)
 
     def __init__(self, rho: float, bodies: list, faces: np.ndarray):
         """``faces``: the (nf, 3) global faces of the `WettedSurface` panel set."""
-        super().__init__()
         self.rho = float(rho)
         self._faces = faces
-        self.body_indices = [b.body_index for b in bodies]
+        self.body_indices = tuple(b.body_index for b in bodies)
+        self._bodies = np.array(self.body_indices, np.int64)
         self.C_F = np.array([b.C_F for b in bodies], float)
         self.C_P = np.array([b.C_P for b in bodies], float)
-        nb = len(bodies)
-        self._w = np.zeros((nb, 3))
-        self._v = np.zeros((nb, 3))
-        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
-        self._vels = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
-        )
-        self._waves = self.DeclareAbstractInputPort(
-            "wave_field", AbstractValue.Make(WaveSnapshot.model())
-        )
-        prereq = [self.input_port_ticket(p.get_index())
-                  for p in (self._wetted, self._vels, self._waves)]
-        declare_force_outputs(self, self.body_indices, self.calc_wrenches, prereq)
         self.records = module_force_record([b.name for b in bodies], "drag",
                                            "friction + pressure drag (eq. 4)")
 
-    def wrenches(self, ws: WettedState, vels, waves: WaveSnapshot) -> np.ndarray:
-        """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W."""
-        w, v = self._w, self._v  # filled in place; the kernel keeps nothing
-        velocity_arrays(vels, self.body_indices, w, v)
+    def wrenches_of(self, ws: WettedState, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """(nb, 6) [m_Bo; f] of eq. (4) on each hull, in W, for the hulls' body velocities
+        ω_WB, v_WBo (nb, 3)."""
         P = ws.panels
         if ws.surface is None:
             u = np.zeros_like(P.wetted_centroid)
@@ -133,24 +109,17 @@ class PanelDrag(LeafSystem):
         return _drag_kernel(P.wetted_centroid, P.unit_normal, P.wetted_area, u, ws.panel_body,
                             w, v, ws.p_WBo, self.rho, self.C_F, self.C_P)
 
-    def calc_wrenches(self, context) -> np.ndarray:
-        """`wrenches` of the context's inputs (zero rows for dry hulls)."""
-        ws = self._wetted.Eval(context)
+    def calc(self, ev) -> np.ndarray:
+        """The wrench rows (zero rows for dry hulls)."""
+        ws = ev.results["wetted_surface"]
         if ws.panels.is_dry:
             return np.zeros((len(self.body_indices), 6))
-        return self.wrenches(ws, self._vels.Eval(context), self._waves.Eval(context))
+        return self.wrenches_of(ws, *ev.velocity(self._bodies))
 
     @staticmethod
     def from_scenario(s, model) -> PanelDragSpec | None:
         return PanelDragSpec(s.environment.water_density) if s.effects.drag else None
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: PanelDragSpec, wetted_surface, waves) -> PanelDrag:
-        sys = builder.AddNamedSystem(PanelDrag.NAME, PanelDrag(
-            spec.rho, wetted_surface.bodies, wetted_surface.panel_set.faces))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
-                        sys.GetInputPort("wetted_surface"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
-        return sys
+    @classmethod
+    def build(cls, spec: PanelDragSpec, model, wetted_surface) -> PanelDrag:
+        return cls(spec.rho, wetted_surface.bodies, wetted_surface.panel_set.faces)

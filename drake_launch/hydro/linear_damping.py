@@ -13,23 +13,19 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import cross3
-from drake_launch.forces.ports import declare_force_outputs, declare_pose_inputs
 
 
-class LinearDamping(LeafSystem):
+class LinearDamping(Effect):
     """Linear damping of one body about its centre of mass.
 
-    Input ports:
-        body_poses: the plant's X_WB.
-        body_spatial_velocities: the plant's V_WB.
-
-    Output ports:
-        spatial_force: the damping force and moment on the body (at Bo, in W).
-        wrenches: the same as [m_Bo; f] rows, in W (`forces.ports.declare_force_outputs`).
+    Reads: the body's pose and velocity. Wrenches: the damping force and moment on the
+    body, [m_Bo; f] in W.
     """
+
+    NAME = "linear_damping"
 
     def __init__(self, body_index: int, p_BoBcm_B, translational, rotational):
         """Args:
@@ -38,38 +34,29 @@ class LinearDamping(LeafSystem):
             translational: (c_x, c_y, c_z) [N s/m] along x_W, y_W, z_W.
             rotational: (c_rx, c_ry, c_rz) [N m s/rad] about x_W, y_W, z_W.
         """
-        super().__init__()
         self.body_index = int(body_index)
+        self.body_indices = (self.body_index,)
         self.p_com = np.asarray(p_BoBcm_B, float)
         self.c_t = np.asarray(translational, float)
         self.c_r = np.asarray(rotational, float)
-        self._poses, self._vels = declare_pose_inputs(self)
-        declare_force_outputs(
-            self, [self.body_index], self.calc_wrenches,
-            [self.input_port_ticket(self._poses.get_index()),
-             self.input_port_ticket(self._vels.get_index())])
-        self.records = ()
 
-    def calc_wrenches(self, context) -> np.ndarray:
-        """(1, 6) [m_Bo; f] of the damper on the body, in W."""
-        X = self._poses.Eval(context)[self.body_index].GetAsMatrix34()
-        V = self._vels.Eval(context)[self.body_index].get_coeffs()
-        r = X[:, :3] @ self.p_com
-        w = V[:3]
-        v_cm = V[3:] + cross3(w, r)
+    def wrench(self, R_WB, w_WB, v_WBo) -> np.ndarray:
+        """[m_Bo; f] of the damper on the body (W), for its pose and velocity."""
+        r = np.asfortranarray(R_WB) @ self.p_com  # column-major, as Drake gives it
+        v_cm = v_WBo + cross3(w_WB, r)
         f = -self.c_t * v_cm
-        m = -self.c_r * w + cross3(r, f)
-        return np.concatenate([m, f])[None, :]
+        m = -self.c_r * w_WB + cross3(r, f)
+        return np.concatenate([m, f])
 
-    @staticmethod
-    def AddToBuilder(builder, plant, body, translational, rotational, name=None):
-        sys = builder.AddSystem(LinearDamping(
-            int(body.index()), body.default_com(), translational, rotational))
-        sys.set_name(name or f"linear_damping_{body.name()}")
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        return sys
+    def calc(self, ev) -> np.ndarray:
+        """(1, 6) [m_Bo; f] of the damper on the body, in W."""
+        i = self.body_index
+        return self.wrench(ev.R_WB[i], ev.w_WB[i], ev.v_WBo[i])[None, :]
+
+    @classmethod
+    def on_body(cls, body, translational, rotational) -> LinearDamping:
+        """A damper on a plant body (its default centre of mass)."""
+        return cls(int(body.index()), body.default_com(), translational, rotational)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,7 +70,7 @@ class ShipDampingSpec:
 
 class ShipDamping(LinearDamping):
     """The free-floating ship's linear damping (`ship.motion = free`): the wave radiation
-    the panel model of the ship leaves out. Ports as `LinearDamping`."""
+    the panel model of the ship leaves out."""
 
     NAME = "ship_damping"
     UPSTREAM = ()
@@ -95,12 +82,6 @@ class ShipDamping(LinearDamping):
         d = s.ship.linear_damping
         return ShipDampingSpec((d[0], d[1], d[2]), (d[3], d[4], d[5]))
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: ShipDampingSpec) -> ShipDamping:
-        body = plant.GetBodyByName("ship")
-        sys = builder.AddNamedSystem(ShipDamping.NAME, ShipDamping(
-            int(body.index()), body.default_com(), spec.translational, spec.rotational))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        return sys
+    @classmethod
+    def build(cls, spec: ShipDampingSpec, model) -> ShipDamping:
+        return cls.on_body(model.bodies["ship"], spec.translational, spec.rotational)

@@ -151,19 +151,12 @@ import functools
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from scipy.linalg import block_diag, null_space
 from scipy.optimize import minimize
 from scipy.special import sici
 
 from drake_launch.errors import DrakeLaunchError
-from drake_launch.forces.ports import (
-    declare_force_outputs,
-    declare_pose_inputs,
-    pose_arrays,
-    velocity_arrays,
-)
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import module_force_record
 
 DOF_NAMES = ("roll", "pitch", "yaw", "surge", "sway", "heave")
@@ -1052,22 +1045,18 @@ FIT_VERSION = 2
 STATE_SCALE = 1e-2
 
 
-class Radiation(LeafSystem):
-    """Radiation memory force of each hull, a continuous-state system (module docstring).
+class Radiation(Effect):
+    """Radiation memory force of each hull, an effect with continuous states (module
+    docstring).
 
-    Input ports:
-        body_poses: the plant's X_WB.
-        body_spatial_velocities: the plant's V_WB.
-        wetted_area: wetted area of each hull [m²] (`WettedSurface`'s `wetted_area`).
+    Reads: the hulls' poses and velocities, the `WettedSurface` result's wetted areas.
 
     State: the stacked states x of every hull's realisation (hull order, then entry
     order), ẋ = A_r x + B_r g_in V_B with V_B = [ω_B; v_Bcm_B] in body axes.
 
-    Output ports:
-        spatial_force: the memory force on each hull's body (at Bo, in W).
-        wrenches: [m_Bo; f] of each hull's body in turn (6 per hull, W).
-        radiation_force: F_B = −g_out C_r x of each hull in turn, [m_Bcm_B; f_B] in body
-            axes about Bcm (6 per hull), for the records.
+    Wrenches: the memory force on each hull's body, [m_Bo; f] in W. Output
+    ``radiation_force``: F_B = −g_out C_r x of each hull in turn, [m_Bcm_B; f_B] in body
+    axes about Bcm (6 per hull).
 
     g_in = g_out = √(S/S0) (``wetting="split"``) or g_in = 1, g_out = S/S0
     (``"output"``).
@@ -1079,16 +1068,16 @@ class Radiation(LeafSystem):
     UPSTREAM = ("wetted_surface",)
 
     def __init__(self, hulls, n_areas: int, wetting: str = "split"):
-        super().__init__()
         if wetting not in WETTING:
             raise DrakeLaunchError(
                 f"radiation: wetting must be one of {', '.join(WETTING)}, not {wetting!r}")
         self.hulls = list(hulls)
         if not self.hulls:
             raise DrakeLaunchError("radiation: no hull given")
-        self.body_indices = [int(h.body_index) for h in self.hulls]
+        self.body_indices = tuple(int(h.body_index) for h in self.hulls)
         if len(set(self.body_indices)) != len(self.body_indices):
             raise DrakeLaunchError("radiation: two hulls on one body (give one fit per body)")
+        self._bodies = np.array(self.body_indices, np.int64)
         self.wetting = wetting
         nh = len(self.hulls)
         blocks = [h.fit.state_space for h in self.hulls]
@@ -1099,7 +1088,7 @@ class Radiation(LeafSystem):
         self.C = block_diag(*[b[2] for b in blocks]) / STATE_SCALE  # (6 nh, n)
         (self._diag, self._off, self._partner, self._b, self._inp, self._c,
          self._out) = compact_realisation(self.A, self.B, self.C)
-        self.n_states = int(self.A.shape[0])
+        self.n_states = self.num_states = int(self.A.shape[0])
         self._p_cm = np.array([h.p_BoBcm_B for h in self.hulls], float).reshape(nh, 3)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
         self._area_index = np.array([h.area_index for h in self.hulls], int)
@@ -1107,34 +1096,11 @@ class Radiation(LeafSystem):
                 or np.any(self._area_index >= n_areas):
             raise DrakeLaunchError("radiation: every hull needs S0 > 0 and an area index "
                                    f"in [0, {n_areas})")
-        self._R = np.zeros((nh, 3, 3))
-        self._p = np.zeros((nh, 3))
-        self._w = np.zeros((nh, 3))
-        self._v = np.zeros((nh, 3))
-        self.DeclareContinuousState(self.n_states)
-        self._poses, self._vels = declare_pose_inputs(self)
-        self._areas = self.DeclareVectorInputPort("wetted_area", BasicVector(n_areas))
-        # R_WB and the gains of every hull, once per evaluation for the derivatives and
-        # the force alike.
-        self._pose_gains = self.DeclareCacheEntry(
-            "pose_and_gains", ValueProducer(lambda: AbstractValue.Make(()),
-                                            self._calc_pose_gains),
-            prerequisites_of_calc={self.input_port_ticket(self._poses.get_index()),
-                                   self.input_port_ticket(self._areas.get_index())})
-        prereq = [self.xc_ticket(), self._pose_gains.ticket()]
-        declare_force_outputs(self, self.body_indices, self.calc_wrenches, prereq)
-        self.DeclareVectorOutputPort("radiation_force", BasicVector(6 * nh),
-                                     self._calc_body_force, prerequisites_of_calc=set(prereq))
+        self.outputs = {"radiation_force": 6 * nh}
         self.records = module_force_record([h.name for h in self.hulls], "radiation",
                                            "radiation memory force")
 
-    # -- pieces, each a pure function of the context ----------------------------------------
-
-    def _calc_pose_gains(self, context, value):
-        """(R_WB (nh, 3, 3), g_in, g_out) of the current poses and wetted areas."""
-        R, p = np.empty_like(self._R), np.empty_like(self._p)
-        pose_arrays(self._poses.Eval(context), self.body_indices, R, p)
-        value.set_value((R, *self.gains(self._areas.Eval(context))))
+    # -- pieces, each a pure function of arrays ---------------------------------------------
 
     def gains(self, areas):
         """(g_in, g_out) per hull from the wetted areas (class docstring)."""
@@ -1154,31 +1120,38 @@ class Radiation(LeafSystem):
         y = _output_kernel(x, self._c, self._out, 6 * len(self.hulls))
         return -y.reshape(-1, 6) * g_out[:, None]
 
-    # -- Drake callbacks --------------------------------------------------------------------
+    def state_derivative(self, x, R, w, v, g_in) -> np.ndarray:
+        """ẋ = A_r x + B_r (g_in V_B) for the hulls' R_WB, ω_WB, v_WBo (nh, ...)."""
+        return _derivative_kernel(x, R, w, v, self._p_cm, g_in, self._diag, self._off,
+                                  self._partner, self._b, self._inp)
 
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        """ẋ = A_r x + B_r (g_in V_B)."""
-        x = context.get_continuous_state_vector().CopyToVector()
-        R, g_in, _ = self._pose_gains.Eval(context)
-        w, v = self._w, self._v
-        velocity_arrays(self._vels.Eval(context), self.body_indices, w, v)
-        derivatives.get_mutable_vector().SetFromVector(_derivative_kernel(
-            x, R, w, v, self._p_cm, g_in, self._diag, self._off, self._partner, self._b,
-            self._inp))
-
-    def _body_force_of(self, context):
-        x = context.get_continuous_state_vector().CopyToVector()
-        return self.body_force(x, self._pose_gains.Eval(context)[2])
-
-    def calc_wrenches(self, context) -> np.ndarray:
+    def wrenches_of(self, x, R, g_out) -> np.ndarray:
         """(nh, 6) [m_Bo; f] of each hull's body in W: F_B turned by R_WB, the moment
         shifted from Bcm to Bo, m_Bo = m_Bcm + (R p_BoBcm_B) × f."""
-        x = context.get_continuous_state_vector().CopyToVector()
-        R, _, g_out = self._pose_gains.Eval(context)
         return _wrench_kernel(R, x, self._c, self._out, self._p_cm, g_out)
 
-    def _calc_body_force(self, context, output):
-        output.SetFromVector(self._body_force_of(context).reshape(-1))
+    # -- the host's calls -------------------------------------------------------------------
+
+    def calc(self, ev):
+        """(x, R_WB, g_in, g_out) of the evaluation."""
+        R, _ = ev.pose(self._bodies)
+        g_in, g_out = self.gains(ev.results["wetted_surface"].wetted_area)
+        return ev.states[self.NAME], R, g_in, g_out
+
+    def wrenches(self, result) -> np.ndarray:
+        x, R, _, g_out = result
+        return self.wrenches_of(x, R, g_out)
+
+    def derivatives(self, ev, result) -> np.ndarray:
+        x, R, g_in, _ = result
+        w, v = ev.velocity(self._bodies)
+        return self.state_derivative(x, R, w, v, g_in)
+
+    def output(self, name: str, result) -> np.ndarray:
+        if name == "radiation_force":
+            x, _, _, g_out = result
+            return self.body_force(x, g_out).reshape(-1)
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> RadiationSpec | None:
@@ -1193,15 +1166,7 @@ class Radiation(LeafSystem):
             return None
         return RadiationSpec(tuple(hulls), s.hydrodynamics.radiation_wetting)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: RadiationSpec, wetted_surface) -> Radiation:
-        """Add the system and connect its inputs to the plant and ``wetted_surface``
-        (a `WettedSurface`, whose `wetted_area` order the hulls' area indices follow)."""
-        sys = builder.AddNamedSystem(Radiation.NAME, Radiation(
-            list(spec.hulls), len(wetted_surface.bodies), spec.wetting))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_area"),
-                        sys.GetInputPort("wetted_area"))
-        return sys
+    @classmethod
+    def build(cls, spec: RadiationSpec, model, wetted_surface) -> Radiation:
+        """The hulls' area indices follow ``wetted_surface``'s `wetted_area` order."""
+        return cls(list(spec.hulls), len(wetted_surface.bodies), spec.wetting)

@@ -44,17 +44,13 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import add_wrench, point_velocity, sub
-from drake_launch.forces.ports import declare_force_outputs, velocity_arrays
 from drake_launch.forces.records import Column, Record, module_force_record
 from drake_launch.geometry.panels import AreaRates, PanelSet, wetted_area_rates
 from drake_launch.hydro.bodies import hydro_bodies
 from drake_launch.hydro.reference import scenario_added_mass_hulls
-from drake_launch.waves.field import WaveSnapshot
 
 STEP = 1e-4
 
@@ -100,55 +96,35 @@ def _slam_kernel(growth, p_WG, R_WB, p_WBo, w_WB, v_WBo, u, A_C0):
     return out
 
 
-class Slamming(LeafSystem):
+class Slamming(Effect):
     """Slamming force and moment on each hull from the growth of its added mass.
 
-    Input ports:
-        wetted_surface: ``WettedState`` from `WettedSurface` (the hulls' poses).
-        body_spatial_velocities: from the plant.
-        wave_field: ``WaveSnapshot`` from `Waves` (water velocity at the centre of mass).
-
-    Output ports:
-        spatial_force: the slamming wrench of each hull whose wetted area grows (at Bo, W).
-        wetted_area_rate: per hull (Ṡ, Ṡ⁺): the net rate of its wetted area and its growth
-            (module docstring) [m²/s], 2 per hull.
-        wrenches: [m_Bo; f] of each hull in turn (6 per hull, W).
+    Reads: the `WettedSurface` result (the hulls' poses), their velocities and the sea
+    (water velocity where the area grows). Result: `SlammingState`. Wrenches: the
+    slamming wrench of each hull whose wetted area grows (at Bo, W). Output
+    ``wetted_area_rate``: per hull (Ṡ, Ṡ⁺), the net rate of its wetted area and its
+    growth (module docstring) [m²/s], 2 per hull.
 
     Records: ``module_slamming_force_x, _y, _z`` [N] (W), ``module_wetted_area_rate`` and
     ``module_wetted_area_growth`` [m²/s].
     """
 
     NAME = "slamming"
-    UPSTREAM = ("wetted_surface", "waves")
+    UPSTREAM = ("wetted_surface",)
 
     def __init__(self, bodies, hulls, panel_set: PanelSet):
         """``bodies``, ``panel_set``: the HydroBody list (area order) and the panel set of
         `WettedSurface`; ``hulls``: the AddedMassHull list (A0, S0, reference points), one
         per body, same order."""
-        super().__init__()
         self.bodies = list(bodies)
         self.hulls = list(hulls)
         self.panel_set = panel_set
-        self.body_indices = [b.body_index for b in self.bodies]
+        self.body_indices = tuple(b.body_index for b in self.bodies)
+        self._bodies = np.array(self.body_indices, np.int64)
         self._S0 = np.array([h.S0 for h in self.hulls], float)
         self._A_C0 = np.array([h.A_C0 for h in self.hulls], float).reshape(-1, 6, 6)
         self._zeros = np.zeros(len(self.panel_set.p_BV_B))
-        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
-        self._vels = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        self._waves = self.DeclareAbstractInputPort(
-            "wave_field", AbstractValue.Make(WaveSnapshot.model()))
-        prereq = [self.input_port_ticket(p.get_index())
-                  for p in (self._wetted, self._vels, self._waves)]
-        # Both outputs read one cached evaluation (the rate costs two clippings).
-        self._cache = self.DeclareCacheEntry(
-            "slamming", ValueProducer(lambda: AbstractValue.Make(()), self._calc_cache),
-            prerequisites_of_calc=set(prereq))
-        declare_force_outputs(self, self.body_indices, self.calc_wrenches,
-                              [self._cache.ticket()])
-        self.DeclareVectorOutputPort("wetted_area_rate", BasicVector(2 * len(self.bodies)),
-                                     self._calc_rate,
-                                     prerequisites_of_calc={self._cache.ticket()})
+        self.outputs = {"wetted_area_rate": 2 * len(self.bodies)}
         names = [b.name for b in self.bodies]
         self.records = module_force_record(names, "slamming", "slamming force (eqs. 14-19)")
         if "module" in names:
@@ -170,14 +146,10 @@ class Slamming(LeafSystem):
         return wetted_area_rates(ws.p_WV, ps.vertex_body, ps.faces, ps.face_body, ws.p_WBo, w,
                                  v, ws.vertex_depth, zt, zx, zy, STEP, ws.wetted_centroid)
 
-    def wrenches(self, context) -> SlammingState:
-        """The slamming wrench of each hull and its wetted-area rates."""
-        ws = self._wetted.Eval(context)
-        vels = self._vels.Eval(context)
-        waves = self._waves.Eval(context)
+    def state_of(self, ws, w, v, waves) -> SlammingState:
+        """The slamming wrench of each hull and its wetted-area rates, for the hulls' body
+        velocities ω_WB, v_WBo (nh, 3)."""
         n = len(self.body_indices)
-        w, v = np.empty((n, 3)), np.empty((n, 3))
-        velocity_arrays(vels, self.body_indices, w, v)
         rates = self.area_rates(ws, w, v)
         growth = rates.growth / self._S0
         u = np.zeros((n, 3))
@@ -186,16 +158,19 @@ class Slamming(LeafSystem):
         return SlammingState(_slam_kernel(growth, rates.growth_point, ws.R_WB, ws.p_WBo, w, v,
                                           u, self._A_C0), rates)
 
-    def _calc_cache(self, context, value):
-        value.set_value(self.wrenches(context))
+    def calc(self, ev) -> SlammingState:
+        return self.state_of(ev.results["wetted_surface"], *ev.velocity(self._bodies),
+                             ev.waves)
 
-    def calc_wrenches(self, context) -> np.ndarray:
+    def wrenches(self, result: SlammingState) -> np.ndarray:
         """(nh, 6) [m_Bo; f] of each hull, in W (zero while its wetted area shrinks)."""
-        return self._cache.Eval(context).wrenches
+        return result.wrenches
 
-    def _calc_rate(self, context, output):
-        r = self._cache.Eval(context).rates
-        output.SetFromVector(np.column_stack([r.net, r.growth]).ravel())
+    def output(self, name: str, result: SlammingState) -> np.ndarray:
+        if name == "wetted_area_rate":
+            r = result.rates
+            return np.column_stack([r.net, r.growth]).ravel()
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> SlammingSpec | None:
@@ -204,13 +179,6 @@ class Slamming(LeafSystem):
             return None
         return SlammingSpec(tuple(scenario_added_mass_hulls(s, model, hydro_bodies(s, model))))
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: SlammingSpec, wetted_surface, waves) -> Slamming:
-        sys = builder.AddNamedSystem(Slamming.NAME, Slamming(
-            wetted_surface.bodies, list(spec.hulls), wetted_surface.panel_set))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
-                        sys.GetInputPort("wetted_surface"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
-        return sys
+    @classmethod
+    def build(cls, spec: SlammingSpec, model, wetted_surface) -> Slamming:
+        return cls(wetted_surface.bodies, list(spec.hulls), wetted_surface.panel_set)

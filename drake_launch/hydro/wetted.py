@@ -10,10 +10,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem
-
-from drake_launch.forces.ports import declare_pose_inputs, pose_arrays
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import Column, Record, SummaryInput, first_time
 from drake_launch.geometry.panels import (
     PanelSet,
@@ -105,60 +102,27 @@ def _entry_summary(x: SummaryInput) -> dict:
             "module_velocity_relative_to_water_at_entry": v_rel}
 
 
-class WettedSurface(LeafSystem):
-    """Wetted panels of every hull, clipped exactly at the water surface.
+class WettedSurface(Effect):
+    """Wetted panels of every hull, clipped exactly at the water surface (a stage: no
+    force of its own).
 
-    Input ports:
-        body_poses: the plant's body poses X_WB.
-        wave_field: ``WaveSnapshot`` from the `Waves` system.
-
-    Output ports:
-        wetted_surface: ``WettedState`` of all hulls.
-        wetted_area: vector, wetted area of each hull [m²] (in the order given).
-        wetted_centroid: vector, the centroid of each hull's wetted area in W, 3 per hull
-            [m] (the body origin while dry).
+    Result: the ``WettedState`` of all hulls. Outputs: ``wetted_area``, wetted area of
+    each hull [m²] (in the order given); ``wetted_centroid``, the centroid of each hull's
+    wetted area in W, 3 per hull [m] (the body origin while dry).
 
     Records: ``<hull>_wetted_area`` [m²] of each hull; summary: the water entry time and
     the module's velocity at entry.
     """
 
     NAME = "wetted_surface"
-    UPSTREAM = ("waves",)
+    UPSTREAM = ()
 
     def __init__(self, bodies: list[HydroBody]):
-        super().__init__()
         self.bodies = list(bodies)
         self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
-        self.body_indices = [b.body_index for b in self.bodies]
-        self._R = np.zeros((len(bodies), 3, 3))
-        self._p = np.zeros((len(bodies), 3))
-        self._poses, _ = declare_pose_inputs(self, with_velocities=False)
-        self._waves = self.DeclareAbstractInputPort(
-            "wave_field", AbstractValue.Make(WaveSnapshot.model())
-        )
-        prereq = {
-            self.input_port_ticket(self._poses.get_index()),
-            self.input_port_ticket(self._waves.get_index()),
-        }
-        self._surface = self.DeclareAbstractOutputPort(
-            "wetted_surface",
-            lambda: AbstractValue.Make(None),
-            self.CalcWettedSurface,
-            prerequisites_of_calc=prereq,
-        )
-        self.DeclareVectorOutputPort(
-            "wetted_area",
-            BasicVector(len(self.bodies)),
-            self._calc_area,
-            prerequisites_of_calc=prereq,
-        )
-        self.DeclareVectorOutputPort(
-            "wetted_centroid",
-            BasicVector(3 * len(self.bodies)),
-            lambda context, output: output.SetFromVector(
-                self._surface.Eval(context).wetted_centroid.ravel()),
-            prerequisites_of_calc=prereq,
-        )
+        self.hull_body_indices = np.array([b.body_index for b in self.bodies], np.int64)
+        self.outputs = {"wetted_area": len(self.bodies),
+                        "wetted_centroid": 3 * len(self.bodies)}
         self.records = (Record("wetted_area", tuple(
             Column(wetted_area_column(b.name), "m^2", f"wetted area of the {b.name} hull", k)
             for k, b in enumerate(self.bodies)), summary=_entry_summary),)
@@ -168,14 +132,16 @@ class WettedSurface(LeafSystem):
         names = [b.name for b in self.bodies]
         return names.index(name) if name in names else None
 
-    def CalcWettedSurface(self, context, value):
-        poses = self._poses.Eval(context)
-        R, p = self._R.copy(), self._p.copy()
-        pose_arrays(poses, self.body_indices, R, p)
-        value.set_value(wet_hulls(self.panel_set, self.bodies, R, p, self._waves.Eval(context)))
+    def calc(self, ev) -> WettedState:
+        R, p = ev.pose(self.hull_body_indices)
+        return wet_hulls(self.panel_set, self.bodies, R, p, ev.waves)
 
-    def _calc_area(self, context, output):
-        output.SetFromVector(self._surface.Eval(context).wetted_area)
+    def output(self, name: str, ws: WettedState) -> np.ndarray:
+        if name == "wetted_area":
+            return ws.wetted_area
+        if name == "wetted_centroid":
+            return ws.wetted_centroid.ravel()
+        raise KeyError(name)
 
     @staticmethod
     def from_scenario(s, model) -> WettedSurfaceSpec | None:
@@ -184,9 +150,6 @@ class WettedSurface(LeafSystem):
             return None
         return WettedSurfaceSpec(tuple(hydro_bodies(s, model)))
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: WettedSurfaceSpec, waves) -> WettedSurface:
-        sys = builder.AddNamedSystem(WettedSurface.NAME, WettedSurface(list(spec.bodies)))
-        builder.Connect(plant.get_body_poses_output_port(), sys.GetInputPort("body_poses"))
-        builder.Connect(waves.GetOutputPort("wave_field"), sys.GetInputPort("wave_field"))
-        return sys
+    @classmethod
+    def build(cls, spec: WettedSurfaceSpec, model) -> WettedSurface:
+        return cls(list(spec.bodies))

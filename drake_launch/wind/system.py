@@ -17,12 +17,9 @@ import math
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import LeafSystem
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import add_wrench, dot, point_velocity, sub
-from drake_launch.forces.ports import declare_force_outputs
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,16 +72,11 @@ def _wind_kernel(p_WV, faces, f0, f1, area, n_W, wet_index, wet_area, wet_cent,
     return out
 
 
-class Wind(LeafSystem):
+class Wind(Effect):
     """Wind drag on the dry faces of one hull (the module's).
 
-    Input ports:
-        wetted_surface: ``WettedState`` from `WettedSurface` (placed vertices, wet parts).
-        body_spatial_velocities: from the plant.
-
-    Output ports:
-        spatial_force: the wind's force and moment on the module (at Bo, in W).
-        wrenches: the same as [m_Bo; f] rows, in W (`forces.ports.declare_force_outputs`).
+    Reads: the `WettedSurface` result (placed vertices, wet parts) and the hull's
+    velocity. Wrenches: the wind's force and moment on the module, [m_Bo; f] in W.
     """
 
     NAME = "wind"
@@ -92,37 +84,29 @@ class Wind(LeafSystem):
 
     def __init__(self, panel_set, hull_k: int, body_index: int, speed: float,
                  direction_deg: float, drag_coefficient: float, air_density: float):
-        super().__init__()
         self.panel_set = panel_set
         faces = np.flatnonzero(panel_set.face_body == hull_k)
         self.f0, self.f1 = int(faces.min()), int(faces.max()) + 1
         self.k = hull_k
         self.body_index = int(body_index)
+        self.body_indices = (self.body_index,)
         b = math.radians(direction_deg)
         self.wind = np.array([speed * math.cos(b), speed * math.sin(b), 0.0])
         self.q = 0.5 * air_density * drag_coefficient
-        self._wetted = self.DeclareAbstractInputPort("wetted_surface", AbstractValue.Make(None))
-        self._vels = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        declare_force_outputs(
-            self, [self.body_index], self.calc_wrenches,
-            [self.input_port_ticket(self._wetted.get_index()),
-             self.input_port_ticket(self._vels.get_index())])
-        self.records = ()
 
-    def wrench(self, ws, vels) -> np.ndarray:
-        """[m_Bo; f] of the wind on the hull, in W."""
+    def wrench(self, ws, w_WB, v_WBo) -> np.ndarray:
+        """[m_Bo; f] of the wind on the hull, in W, for its body velocity ω_WB, v_WBo."""
         ps = self.panel_set
-        V = vels[self.body_index].get_coeffs()
         n_W = ps.n_B[self.f0:self.f1] @ ws.R_WB[self.k].T  # this hull's faces only
         P = ws.panels
         return _wind_kernel(ws.p_WV, ps.faces, self.f0, self.f1, ps.area, n_W,
                             P.panel_index, P.wetted_area, P.wetted_centroid, ws.p_WBo[self.k],
-                            V[:3], V[3:], self.wind, self.q)[0]
+                            w_WB, v_WBo, self.wind, self.q)[0]
 
-    def calc_wrenches(self, context) -> np.ndarray:
+    def calc(self, ev) -> np.ndarray:
         """(1, 6) [m_Bo; f] of the wind on the hull, in W."""
-        return self.wrench(self._wetted.Eval(context), self._vels.Eval(context))[None, :]
+        i = self.body_index
+        return self.wrench(ev.results["wetted_surface"], ev.w_WB[i], ev.v_WBo[i])[None, :]
 
     @staticmethod
     def from_scenario(s, model) -> WindSpec | None:
@@ -135,15 +119,9 @@ class Wind(LeafSystem):
         return WindSpec("module", w.speed, w.direction_deg, w.drag_coefficient,
                         w.air_density)
 
-    @staticmethod
-    def AddToBuilder(builder, plant, spec: WindSpec, wetted_surface) -> Wind:
+    @classmethod
+    def build(cls, spec: WindSpec, model, wetted_surface) -> Wind:
         names = [b.name for b in wetted_surface.bodies]
         k = names.index(spec.hull)
-        sys = builder.AddNamedSystem(Wind.NAME, Wind(
-            wetted_surface.panel_set, k, wetted_surface.bodies[k].body_index, spec.speed,
-            spec.direction_deg, spec.drag_coefficient, spec.air_density))
-        builder.Connect(wetted_surface.GetOutputPort("wetted_surface"),
-                        sys.GetInputPort("wetted_surface"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        sys.GetInputPort("body_spatial_velocities"))
-        return sys
+        return cls(wetted_surface.panel_set, k, wetted_surface.bodies[k].body_index,
+                   spec.speed, spec.direction_deg, spec.drag_coefficient, spec.air_density)
