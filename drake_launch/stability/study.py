@@ -129,7 +129,8 @@ def pitch_mode(A: np.ndarray, ms, j_theta: int):
 
 def state_names(ld) -> list[str]:
     """Names of the Diagram's continuous states, in order: the plant's (Drake's names),
-    then each other system's (e.g. the radiation memory) as ``<system>.x<i>``."""
+    then each other system's as ``<system>.x<i>`` (the force host's as ``<effect>.x<i>``,
+    e.g. the radiation memory's ``radiation.x<i>``)."""
     names = []
     for sys_ in ld.diagram.GetSystems():
         n = sys_.num_continuous_states()
@@ -137,6 +138,8 @@ def state_names(ld) -> list[str]:
             continue
         if sys_ is ld.plant:
             names += list(ld.plant.GetStateNames(add_model_instance_prefix=False))
+        elif hasattr(sys_, "continuous_state_names"):  # the force host: its effects' names
+            names += sys_.continuous_state_names()
         else:
             names += [f"{sys_.get_name()}.x{i}" for i in range(n)]
     return names
@@ -164,10 +167,8 @@ def ramp_stability(s, station=None, hinge_height=None, sea_level=0.0, pontoon_vo
     ctx.SetContinuousState(x_eq)
     ms = modes(lin.A, names)
     pitch = pitch_mode(lin.A, ms, ld.hinge.position_start())
-    stop = ld.systems["ramp_stop"].GetOutputPort("stop_torque").Eval(
-        ld.systems["ramp_stop"].GetMyContextFromRoot(ctx))[0]
-    ws = ld.systems["wetted_surface"].GetOutputPort("wetted_surface").Eval(
-        ld.systems["wetted_surface"].GetMyContextFromRoot(ctx))
+    stop = ld.output(ctx, "ramp_stop.stop_torque")[0]
+    ws = ld.result(ctx, "wetted_surface")
     names_h = [b.name for b in ws.bodies]
     k = names_h.index("pontoon")
     S_wet = float(ws.wetted_area[k])
