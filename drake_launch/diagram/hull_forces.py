@@ -42,6 +42,26 @@ class Evaluation:
     __slots__ = ("t", "x", "v", "R_WB", "p_WBo", "w_WB", "v_WBo", "waves", "states",
                  "results", "plant_context")
 
+    @classmethod
+    def of_arrays(cls, R_WB, p_WBo, w_WB=None, v_WBo=None, t: float = 0.0, x=None,
+                  waves=None, states=None, plant_context=None) -> Evaluation:
+        """An evaluation built by hand (tests, users' studies): poses and velocities of
+        every body (row = BodyIndex), zero velocities and still water by default."""
+        ev = cls()
+        ev.R_WB = np.asarray(R_WB, float)
+        ev.p_WBo = np.asarray(p_WBo, float)
+        n = len(ev.p_WBo)
+        ev.w_WB = np.zeros((n, 3)) if w_WB is None else np.asarray(w_WB, float)
+        ev.v_WBo = np.zeros((n, 3)) if v_WBo is None else np.asarray(v_WBo, float)
+        ev.t = float(t)
+        ev.x = np.zeros(0) if x is None else np.asarray(x, float)
+        ev.v = ev.x
+        ev.waves = WaveSnapshot.model() if waves is None else waves
+        ev.states = dict(states or {})
+        ev.results = {}
+        ev.plant_context = plant_context
+        return ev
+
     def pose(self, body_indices):
         """(R_WB (n, 3, 3), p_WBo (n, 3)) of the bodies ``body_indices`` (an int array)."""
         return self.R_WB[body_indices], self.p_WBo[body_indices]
