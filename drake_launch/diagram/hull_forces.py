@@ -30,8 +30,10 @@ class Evaluation:
 
     Attributes:
         t: time [s]; x: the plant's [q; v]; v: its generalized velocities.
-        R_WB (nb, 3, 3), p_WBo (nb, 3): pose of every body (world: identity, zero).
-        w_WB (nb, 3), v_WBo (nb, 3): spatial velocity of every body at its origin.
+        X_WB (nb, 3, 4): [R_WB | p_WBo] of every body (world: identity, zero), with the
+            views R_WB (nb, 3, 3) and p_WBo (nb, 3).
+        V_WB (nb, 6): [ω_WB; v_WBo] of every body at its origin, with the views w_WB,
+            v_WBo (nb, 3).
         waves: the `WaveSnapshot` at t.
         states: effect name → its own continuous states (a view).
         results: effect name → its result, for the effects evaluated so far.
@@ -39,8 +41,14 @@ class Evaluation:
             mass matrix, Jacobians, biases).
     """
 
-    __slots__ = ("t", "x", "v", "R_WB", "p_WBo", "w_WB", "v_WBo", "waves", "states",
-                 "results", "plant_context")
+    __slots__ = ("t", "x", "v", "X_WB", "V_WB", "R_WB", "p_WBo", "w_WB", "v_WBo", "waves",
+                 "states", "results", "plant_context", "_gathered")
+
+    def _set_kinematics(self, X_WB, V_WB):
+        self.X_WB, self.V_WB = X_WB, V_WB
+        self.R_WB, self.p_WBo = X_WB[:, :, :3], X_WB[:, :, 3]
+        self.w_WB, self.v_WBo = V_WB[:, :3], V_WB[:, 3:]
+        self._gathered = {}
 
     @classmethod
     def of_arrays(cls, R_WB, p_WBo, w_WB=None, v_WBo=None, t: float = 0.0, x=None,
@@ -48,11 +56,16 @@ class Evaluation:
         """An evaluation built by hand (tests, users' studies): poses and velocities of
         every body (row = BodyIndex), zero velocities and still water by default."""
         ev = cls()
-        ev.R_WB = np.asarray(R_WB, float)
-        ev.p_WBo = np.asarray(p_WBo, float)
-        n = len(ev.p_WBo)
-        ev.w_WB = np.zeros((n, 3)) if w_WB is None else np.asarray(w_WB, float)
-        ev.v_WBo = np.zeros((n, 3)) if v_WBo is None else np.asarray(v_WBo, float)
+        p = np.asarray(p_WBo, float).reshape(-1, 3)
+        n = len(p)
+        X = np.zeros((n, 3, 4))
+        X[:, :, :3], X[:, :, 3] = np.asarray(R_WB, float).reshape(n, 3, 3), p
+        V = np.zeros((n, 6))
+        if w_WB is not None:
+            V[:, :3] = np.asarray(w_WB, float).reshape(n, 3)
+        if v_WBo is not None:
+            V[:, 3:] = np.asarray(v_WBo, float).reshape(n, 3)
+        ev._set_kinematics(X, V)
         ev.t = float(t)
         ev.x = np.zeros(0) if x is None else np.asarray(x, float)
         ev.v = ev.x
@@ -63,12 +76,26 @@ class Evaluation:
         return ev
 
     def pose(self, body_indices):
-        """(R_WB (n, 3, 3), p_WBo (n, 3)) of the bodies ``body_indices`` (an int array)."""
-        return self.R_WB[body_indices], self.p_WBo[body_indices]
+        """(R_WB (n, 3, 3), p_WBo (n, 3)) of the bodies ``body_indices`` (an int array),
+        fresh contiguous arrays gathered once per evaluation for each index array."""
+        key = ("pose", id(body_indices))
+        got = self._gathered.get(key)
+        if got is None:
+            X = self.X_WB[body_indices]
+            got = self._gathered[key] = (np.ascontiguousarray(X[:, :, :3]),
+                                         np.ascontiguousarray(X[:, :, 3]))
+        return got
 
     def velocity(self, body_indices):
-        """(ω_WB (n, 3), v_WBo (n, 3)) of the bodies ``body_indices`` (an int array)."""
-        return self.w_WB[body_indices], self.v_WBo[body_indices]
+        """(ω_WB (n, 3), v_WBo (n, 3)) of the bodies ``body_indices`` (an int array),
+        gathered once per evaluation for each index array."""
+        key = ("velocity", id(body_indices))
+        got = self._gathered.get(key)
+        if got is None:
+            V = self.V_WB[body_indices]
+            got = self._gathered[key] = (np.ascontiguousarray(V[:, :3]),
+                                         np.ascontiguousarray(V[:, 3:]))
+        return got
 
 
 class Pass(NamedTuple):
@@ -121,12 +148,10 @@ class HullForces(LeafSystem):
         welded = {int(b.index()) for b in plant.GetBodiesWeldedTo(plant.world_body())}
         self._moving = [(i, plant.get_body(BodyIndex(i))) for i in range(nb_all)
                         if i not in welded]
-        self._R0 = np.zeros((nb_all, 3, 3))
-        self._p0 = np.zeros((nb_all, 3))
+        self._X0 = np.zeros((nb_all, 3, 4))
         for i in range(nb_all):
             X = plant.EvalBodyPoseInWorld(self._ctx, plant.get_body(BodyIndex(i)))
-            M = X.GetAsMatrix34()
-            self._R0[i], self._p0[i] = M[:, :3], M[:, 3]
+            self._X0[i] = X.GetAsMatrix34()
         # Wrench rows: each force effect's, then each user system's, in that order.
         rows, self._spans = [], []
         for e in self.effects:
@@ -249,14 +274,11 @@ class HullForces(LeafSystem):
         ev.t = context.get_time()
         ev.x = x
         ev.v = x[self._nq:]
-        R, p = self._R0.copy(), self._p0.copy()
-        w, v = np.zeros((self._nb_all, 3)), np.zeros((self._nb_all, 3))
+        X, V = self._X0.copy(), np.zeros((self._nb_all, 6))
         for i, body in self._moving:
-            X = plant.EvalBodyPoseInWorld(ctx, body).GetAsMatrix34()
-            R[i], p[i] = X[:, :3], X[:, 3]
-            V = plant.EvalBodySpatialVelocityInWorld(ctx, body).get_coeffs()
-            w[i], v[i] = V[:3], V[3:]
-        ev.R_WB, ev.p_WBo, ev.w_WB, ev.v_WBo = R, p, w, v
+            X[i] = plant.EvalBodyPoseInWorld(ctx, body).GetAsMatrix34()
+            V[i] = plant.EvalBodySpatialVelocityInWorld(ctx, body).get_coeffs()
+        ev._set_kinematics(X, V)
         ev.waves = self._waves.Eval(context)
         ev.states = {}
         if self.num_effect_states:

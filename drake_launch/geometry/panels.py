@@ -343,6 +343,190 @@ def _clip_kernel(p_WV, depth_v, faces, S_W, n_W, area, extra_v):
             wn[:nw], subx[:ns])
 
 
+@njit(cache=True)
+def place_vertices(p_BV_B, vertex_body, R_WB, p_WBo, p_WV):
+    """p_WV[i] = R_WB[b] p_BV_B[i] + p_WBo[b] for every vertex (b its hull), in place:
+    the vertex part of `place`, the same operations."""
+    R, p = R_WB, p_WBo
+    for i in range(p_BV_B.shape[0]):
+        b = vertex_body[i]
+        for j in range(3):
+            p_WV[i, j] = (R[b, j, 0] * p_BV_B[i, 0] + R[b, j, 1] * p_BV_B[i, 1]
+                          + R[b, j, 2] * p_BV_B[i, 2] + p[b, j])
+
+
+class WetBuffers:
+    """Preallocated outputs of `wet_hulls_into` for a panel set of nf faces (the wetted
+    surface has at most 2 nf sub-triangles); the arrays a `WettedPanels` views."""
+
+    def __init__(self, nf: int, nv: int, nb: int):
+        self.sub = np.empty((2 * nf, 3, 3))
+        self.subd = np.empty((2 * nf, 3))
+        self.subS = np.empty((2 * nf, 3))
+        self.subp = np.empty(2 * nf, np.int64)
+        self.subx = np.empty((2 * nf, 3))
+        self.subb = np.empty(2 * nf, np.int64)
+        self.index = np.empty(nf, np.int64)
+        self.wa = np.empty(nf)
+        self.wc = np.empty((nf, 3))
+        self.wn = np.empty((nf, 3))
+        self.pb = np.empty(nf, np.int64)
+        self.zeros_v = np.zeros(nv)
+
+
+@njit(cache=True)
+def wet_hulls_into(p_WV, depth_v, faces, face_body, S_B, n_B, R_WB, area, extra_v, p_WBo,
+                   sub, subd, subS, subp, subx, subb, index, wa, wc, wn, pb, hull_area,
+                   hull_centroid):
+    """`wet_panels` of all hulls and `hull_area_centroids`, in one pass, into preallocated
+    arrays; returns (number of sub-triangles, number of wetted panels).
+
+    The same operations as `_clip_kernel` (with a face's area vector and normal in W, R_WB
+    of its hull times S_B, n_B as `place` writes them, computed only for wetted faces) and
+    `hull_area_centroids`. Also fills subb (the hull of each sub-triangle) and pb (of each
+    wetted panel)."""
+    nf = faces.shape[0]
+    R = R_WB
+    ns = 0
+    nw = 0
+    d = np.empty(3)
+    q = np.empty((3, 3))
+    e = np.empty(3)
+    xv = np.empty(3)
+    i01 = np.empty(3)
+    i02 = np.empty(3)
+    for f in range(nf):
+        nwet = 0
+        for c in range(3):
+            d[c] = depth_v[faces[f, c]]
+            if d[c] > 0.0:
+                nwet += 1
+        if nwet == 0:
+            continue
+        b = face_body[f]
+        if nwet == 3:
+            for c in range(3):
+                for j in range(3):
+                    sub[ns, c, j] = p_WV[faces[f, c], j]
+                subd[ns, c] = d[c]
+                subx[ns, c] = extra_v[faces[f, c]]
+            for j in range(3):
+                subS[ns, j] = (R[b, j, 0] * S_B[f, 0] + R[b, j, 1] * S_B[f, 1]
+                               + R[b, j, 2] * S_B[f, 2])
+                wc[nw, j] = (sub[ns, 0, j] + sub[ns, 1, j] + sub[ns, 2, j]) / 3.0
+                wn[nw, j] = (R[b, j, 0] * n_B[f, 0] + R[b, j, 1] * n_B[f, 1]
+                             + R[b, j, 2] * n_B[f, 2])
+            subp[ns] = nw
+            subb[ns] = b
+            wa[nw] = area[f]
+            index[nw] = f
+            pb[nw] = b
+            ns += 1
+            nw += 1
+            continue
+        r = 0
+        for c in range(3):
+            if (d[c] > 0.0) == (nwet == 1):
+                r = c
+                break
+        for c in range(3):
+            cc = (r + c) % 3
+            e[c] = d[cc]
+            xv[c] = extra_v[faces[f, cc]]
+            for j in range(3):
+                q[c, j] = p_WV[faces[f, cc], j]
+        _cut_edge(q[0], q[1], e[0], e[1], i01)
+        _cut_edge(q[0], q[2], e[0], e[2], i02)
+        s0 = ns
+        if nwet == 1:
+            for j in range(3):
+                sub[ns, 0, j] = q[0, j]
+                sub[ns, 1, j] = i01[j]
+                sub[ns, 2, j] = i02[j]
+            subd[ns, 0] = e[0]
+            subd[ns, 1] = 0.0
+            subd[ns, 2] = 0.0
+            subx[ns, 0] = xv[0]
+            subx[ns, 1] = 0.0
+            subx[ns, 2] = 0.0
+            ns += 1
+        else:
+            for j in range(3):
+                sub[ns, 0, j] = i01[j]
+                sub[ns, 1, j] = q[1, j]
+                sub[ns, 2, j] = q[2, j]
+                sub[ns + 1, 0, j] = i01[j]
+                sub[ns + 1, 1, j] = q[2, j]
+                sub[ns + 1, 2, j] = i02[j]
+            subd[ns, 0] = 0.0
+            subd[ns, 1] = e[1]
+            subd[ns, 2] = e[2]
+            subd[ns + 1, 0] = 0.0
+            subd[ns + 1, 1] = e[2]
+            subd[ns + 1, 2] = 0.0
+            subx[ns, 0] = 0.0
+            subx[ns, 1] = xv[1]
+            subx[ns, 2] = xv[2]
+            subx[ns + 1, 0] = 0.0
+            subx[ns + 1, 1] = xv[2]
+            subx[ns + 1, 2] = 0.0
+            ns += 2
+        atot = 0.0
+        for j in range(3):
+            wc[nw, j] = 0.0
+        for k in range(s0, ns):
+            ax = sub[k, 1, 0] - sub[k, 0, 0]
+            ay = sub[k, 1, 1] - sub[k, 0, 1]
+            az = sub[k, 1, 2] - sub[k, 0, 2]
+            bx = sub[k, 2, 0] - sub[k, 0, 0]
+            by = sub[k, 2, 1] - sub[k, 0, 1]
+            bz = sub[k, 2, 2] - sub[k, 0, 2]
+            sx = 0.5 * (ay * bz - az * by)
+            sy = 0.5 * (az * bx - ax * bz)
+            sz = 0.5 * (ax * by - ay * bx)
+            subS[k, 0] = sx
+            subS[k, 1] = sy
+            subS[k, 2] = sz
+            subp[k] = nw
+            subb[k] = b
+            a = np.sqrt(sx * sx + sy * sy + sz * sz)
+            atot += a
+            for j in range(3):
+                wc[nw, j] += a * (sub[k, 0, j] + sub[k, 1, j] + sub[k, 2, j]) / 3.0
+        if atot > 0.0:
+            for j in range(3):
+                wc[nw, j] /= atot
+        else:
+            for j in range(3):
+                wc[nw, j] = q[0, j]
+        for j in range(3):
+            wn[nw, j] = (R[b, j, 0] * n_B[f, 0] + R[b, j, 1] * n_B[f, 1]
+                         + R[b, j, 2] * n_B[f, 2])
+        wa[nw] = atot
+        index[nw] = f
+        pb[nw] = b
+        nw += 1
+    # hull_area_centroids, the same sums
+    nb = p_WBo.shape[0]
+    for h in range(nb):
+        hull_area[h] = 0.0
+        for j in range(3):
+            hull_centroid[h, j] = 0.0
+    for k in range(nw):
+        h = pb[k]
+        hull_area[h] += wa[k]
+        for j in range(3):
+            hull_centroid[h, j] += wa[k] * wc[k, j]
+    for h in range(nb):
+        if hull_area[h] > 0.0:
+            for j in range(3):
+                hull_centroid[h, j] /= hull_area[h]
+        else:
+            for j in range(3):
+                hull_centroid[h, j] = p_WBo[h, j]
+    return ns, nw
+
+
 def wet_panels(
     p_WV: np.ndarray,
     faces: np.ndarray,

@@ -409,14 +409,14 @@ class AddedMass:
             if areas[h.area_index] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
                 continue
             i = self._hull_index[k]
-            R = ev.R_WB[i]
-            X_all[k, :, :3], X_all[k, :, 3] = R, ev.p_WBo[i]
+            X_all[k] = ev.X_WB[i]
+            R = X_all[k, :, :3].copy()  # contiguous, as the product always saw it
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._hull_frames[k], h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
             if water and h.water_acceleration:
                 # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
-                p_cm = R @ h.p_BoBcm_B + ev.p_WBo[i]
+                p_cm = R @ h.p_BoBcm_B + X_all[k, :, 3]
                 bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
         rows = self._moving_rows
         if wrenches is None:

@@ -14,10 +14,10 @@ from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import Column, Record, SummaryInput, first_time
 from drake_launch.geometry.panels import (
     PanelSet,
+    WetBuffers,
     WettedPanels,
-    hull_area_centroids,
-    place,
-    wet_panels,
+    place_vertices,
+    wet_hulls_into,
 )
 from drake_launch.hydro.bodies import HydroBody, hydro_bodies
 from drake_launch.model import kinematics
@@ -55,23 +55,39 @@ class WettedState:
 
 
 def wet_hulls(panel_set: PanelSet, bodies: list, R_WB: np.ndarray, p_WBo: np.ndarray,
-              waves: WaveSnapshot) -> WettedState:
-    """Clip all hulls with body poses R_WB, p_WBo at the water surface of ``waves``."""
-    p_WV, S_W, n_W = place(panel_set, R_WB, p_WBo)
+              waves: WaveSnapshot, buffers: WetBuffers | None = None) -> WettedState:
+    """Clip all hulls with body poses R_WB, p_WBo at the water surface of ``waves``.
+
+    ``buffers``: where the wetted panels are written (`geometry.panels.WetBuffers`); the
+    state's panel arrays then view them until the next call with the same buffers
+    (fresh ones when None)."""
+    ps = panel_set
+    nv = len(ps.p_BV_B)
+    if buffers is None:
+        buffers = WetBuffers(len(ps.faces), nv, len(p_WBo))
+    p_WV = np.empty((nv, 3))
+    place_vertices(ps.p_BV_B, ps.vertex_body, R_WB, p_WBo, p_WV)
     surface = None
     if waves.is_still:
         depth_v = -p_WV[:, 2]
-        extra = None
+        extra = buffers.zeros_v
     else:
-        surface = waves.hull_surface(p_WV, panel_set.grid, R_WB, p_WBo)
+        surface = waves.hull_surface(p_WV, ps.grid, R_WB, p_WBo)
         depth_v = surface.zeta - p_WV[:, 2]
         extra = surface.pressure_correction
-    panels = wet_panels(p_WV, panel_set.faces, depth_v, S_W, n_W, panel_set.area, extra)
-    panel_body = panel_set.face_body[panels.panel_index]
-    area, centroid = hull_area_centroids(panels.wetted_area, panels.wetted_centroid,
-                                         panel_body, p_WBo)
-    return WettedState(bodies, R_WB, p_WBo, p_WV, panels, panel_body,
-                       panel_body[panels.sub_panel], area, centroid, depth_v, surface)
+    B = buffers
+    area = np.empty(len(p_WBo))
+    centroid = np.empty((len(p_WBo), 3))
+    ns, nw = wet_hulls_into(p_WV, depth_v, ps.faces, ps.face_body, ps.S_B, ps.n_B, R_WB,
+                            ps.area, extra, p_WBo, B.sub, B.subd, B.subS, B.subp, B.subx,
+                            B.subb, B.index, B.wa, B.wc, B.wn, B.pb, area, centroid)
+    panels = WettedPanels(sub_vertices=B.sub[:ns], sub_depths=B.subd[:ns],
+                          sub_area_vectors=B.subS[:ns], sub_panel=B.subp[:ns],
+                          panel_index=B.index[:nw], wetted_area=B.wa[:nw],
+                          wetted_centroid=B.wc[:nw], unit_normal=B.wn[:nw],
+                          sub_extra=B.subx[:ns])
+    return WettedState(bodies, R_WB, p_WBo, p_WV, panels, B.pb[:nw], B.subb[:ns], area,
+                       centroid, depth_v, surface)
 
 
 def wetted_area_column(hull: str) -> str:
@@ -121,6 +137,8 @@ class WettedSurface(Effect):
         self.bodies = list(bodies)
         self.panel_set = PanelSet.from_hulls([b.hull for b in self.bodies])
         self.hull_body_indices = np.array([b.body_index for b in self.bodies], np.int64)
+        self.buffers = WetBuffers(len(self.panel_set.faces), len(self.panel_set.p_BV_B),
+                                  len(self.bodies))
         self.outputs = {"wetted_area": len(self.bodies),
                         "wetted_centroid": 3 * len(self.bodies)}
         self.records = (Record("wetted_area", tuple(
@@ -134,7 +152,7 @@ class WettedSurface(Effect):
 
     def calc(self, ev) -> WettedState:
         R, p = ev.pose(self.hull_body_indices)
-        return wet_hulls(self.panel_set, self.bodies, R, p, ev.waves)
+        return wet_hulls(self.panel_set, self.bodies, R, p, ev.waves, self.buffers)
 
     def output(self, name: str, ws: WettedState) -> np.ndarray:
         if name == "wetted_area":
