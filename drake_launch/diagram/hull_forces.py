@@ -351,3 +351,36 @@ class HullForces(LeafSystem):
                 builder.Connect(f.GetOutputPort("spatial_force"), mux.get_input_port(i))
             builder.Connect(mux.get_output_port(), host.GetInputPort("applied_spatial_force"))
         return host
+
+
+class EffectSystem(HullForces):
+    """One effect as a LeafSystem of its own: a user's force (``extra_forces`` of
+    `make_launch_diagram`) or a test's. Ports as `HullForces`, plus the effect's rows as
+    `wrenches` (``wrench_body_indices`` their bodies), so that the launch's host sums it
+    with the others."""
+
+    def __init__(self, plant, effect):
+        super().__init__(plant, [effect])
+        self.effect = effect
+        self.wrench_body_indices = [int(i) for i in effect.body_indices]
+        self.DeclareVectorOutputPort(
+            "wrenches", BasicVector(6 * len(self.wrench_body_indices)),
+            lambda c, out: out.SetFromVector(self._pass.Eval(c).rows.ravel()),
+            prerequisites_of_calc={self._pass.ticket()})
+
+    @staticmethod
+    def AddToBuilder(builder, plant, effect, waves=None, name=None) -> EffectSystem:
+        """Add ``effect`` as its own system, reading the plant's state and ``waves`` (a
+        `Waves` system; still water when None)."""
+        sys_ = builder.AddSystem(EffectSystem(plant, effect))
+        sys_.set_name(name or effect.NAME)
+        builder.Connect(plant.get_state_output_port(), sys_.get_state_input_port())
+        if waves is not None:
+            builder.Connect(waves.GetOutputPort("wave_field"), sys_.get_wave_field_input_port())
+        else:
+            from pydrake.systems.primitives import ConstantValueSource
+
+            still = builder.AddSystem(ConstantValueSource(
+                AbstractValue.Make(WaveSnapshot.model())))
+            builder.Connect(still.get_output_port(), sys_.get_wave_field_input_port())
+        return sys_
