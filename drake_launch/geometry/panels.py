@@ -834,6 +834,42 @@ def _wetted_area_rates_kernel(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, 
     return _hull_rates(rates, points, face_body, wet_centroid, p_WBo.shape[0])
 
 
+@njit(cache=True, inline="always")
+def _face_cut_point(p_WV, depth_v, faces, f, out, row):
+    """`face_cut_points` of face f into out[row]."""
+    i = (faces[f, 0], faces[f, 1], faces[f, 2])
+    d = (depth_v[i[0]], depth_v[i[1]], depth_v[i[2]])
+    nwet = (d[0] > 0.0) + (d[1] > 0.0) + (d[2] > 0.0)
+    if nwet == 0 or nwet == 3:
+        for j in range(3):
+            out[row, j] = (p_WV[i[0], j] + p_WV[i[1], j] + p_WV[i[2], j]) / 3.0
+        return
+    c = 0
+    for k in range(3):
+        if (d[k] > 0.0) == (nwet == 1):
+            c = k
+    a, b = (c + 1) % 3, (c + 2) % 3
+    ta = d[c] / (d[c] - d[a])
+    tb = d[c] / (d[c] - d[b])
+    for j in range(3):
+        pc = p_WV[i[c], j]
+        out[row, j] = pc + 0.5 * (ta * (p_WV[i[a], j] - pc) + tb * (p_WV[i[b], j] - pc))
+
+
+@njit(cache=True)
+def wetted_area_rates_sparse(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, v_WBo, depth,
+                             zt, zx, zy, h, wet_centroid):
+    """`wetted_area_rates` with the cut point computed only for the faces whose area grows
+    (the only ones `_hull_rates` reads): the same numbers, a fraction of the work."""
+    rates = face_area_rates(p_WV, vertex_body, faces, p_WBo, w_WB, v_WBo, depth, zt, zx, zy,
+                            h)
+    points = np.empty((faces.shape[0], 3))
+    for f in range(faces.shape[0]):
+        if rates[f] > 0.0:
+            _face_cut_point(p_WV, depth, faces, f, points, f)
+    return _hull_rates(rates, points, face_body, wet_centroid, p_WBo.shape[0])
+
+
 def wetted_area_rates(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, v_WBo, depth, zt, zx,
                       zy, h, wet_centroid) -> AreaRates:
     """`AreaRates` of every hull (see there and `face_area_rates`); ``wet_centroid`` (nb, 3)

@@ -72,6 +72,18 @@ def _drag_kernel(c, n, area, u, panel_body, w_WB, v_WBo, p_WBo, rho, CF, CP):
     return wrench
 
 
+@njit(cache=True)
+def _drag_pass(p_WV, faces, vel_v, waves, c, n, area, panel_index, panel_body, w_WB, v_WBo,
+               p_WBo, rho, CF, CP):
+    """`PanelDrag.wrenches_of` in one compiled call: the water velocity interpolated to the
+    wetted centroids (in waves; zero in still water), then `_drag_kernel`."""
+    if waves:
+        u = interpolate_on_panels(p_WV, faces, vel_v, panel_index, c)
+    else:
+        u = np.zeros_like(c)
+    return _drag_kernel(c, n, area, u, panel_body, w_WB, v_WBo, p_WBo, rho, CF, CP)
+
+
 class PanelDrag(Effect):
     """Friction and pressure drag on each hull.
 
@@ -92,6 +104,7 @@ class PanelDrag(Effect):
         self._bodies = np.array(self.body_indices, np.int64)
         self.C_F = np.array([b.C_F for b in bodies], float)
         self.C_P = np.array([b.C_P for b in bodies], float)
+        self._no_u = np.zeros((1, 3))
         self.records = module_force_record([b.name for b in bodies], "drag",
                                            "friction + pressure drag (eq. 4)")
 
@@ -110,11 +123,15 @@ class PanelDrag(Effect):
                             w, v, ws.p_WBo, self.rho, self.C_F, self.C_P)
 
     def calc(self, ev) -> np.ndarray:
-        """The wrench rows (zero rows for dry hulls)."""
+        """The wrench rows (zero rows for dry hulls): `wrenches_of` in one compiled call."""
         ws = ev.results["wetted_surface"]
-        if ws.panels.is_dry:
-            return np.zeros((len(self.body_indices), 6))
-        return self.wrenches_of(ws, *ev.velocity(self._bodies))
+        P = ws.panels
+        waves = ws.surface is not None
+        w, v = ev.velocity(self._bodies)
+        return _drag_pass(ws.p_WV, self._faces, ws.surface.velocity if waves else self._no_u,
+                          waves, P.wetted_centroid, P.unit_normal, P.wetted_area,
+                          P.panel_index, ws.panel_body, w, v, ws.p_WBo, self.rho, self.C_F,
+                          self.C_P)
 
     @staticmethod
     def from_scenario(s, model) -> PanelDragSpec | None:
@@ -122,4 +139,6 @@ class PanelDrag(Effect):
 
     @classmethod
     def build(cls, spec: PanelDragSpec, model, wetted_surface) -> PanelDrag:
-        return cls(spec.rho, wetted_surface.bodies, wetted_surface.panel_set.faces)
+        drag = cls(spec.rho, wetted_surface.bodies, wetted_surface.panel_set.faces)
+        drag._bodies = wetted_surface.hull_body_indices  # gathered once with the others
+        return drag

@@ -14,6 +14,9 @@ import numpy as np
 
 from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import module_force_record
+from numba import njit
+
+from drake_launch.forces.kernels import cross, vec
 from drake_launch.geometry.panels import pressure_wrenches
 from drake_launch.hydro.wetted import WettedState
 from drake_launch.waves.field import WaveSnapshot
@@ -41,6 +44,40 @@ def panel_pressures(ws: WettedState, waves: WaveSnapshot, rho: float, g: float) 
     return p
 
 
+@njit(cache=True)
+def _hydrostatic_kernel(sub, subd, subx, S, sub_body, origins, rho_g, waves, fraction):
+    """`panel_pressures` and `geometry.panels.pressure_wrenches` of all sub-triangles,
+    scaled by each hull's displacement fraction, in one pass (the same operations)."""
+    wrench = np.zeros((origins.shape[0], 6))
+    p = np.empty(3)
+    for k in range(sub.shape[0]):
+        b = sub_body[k]
+        for c in range(3):
+            p[c] = rho_g * subd[k, c]
+            if waves:
+                p[c] = max(p[c] + subx[k, c], 0.0)
+        ps = p[0] + p[1] + p[2]
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        for c in range(3):
+            fx += (p[c] + ps) * (sub[k, c, 0] - origins[b, 0])
+            fy += (p[c] + ps) * (sub[k, c, 1] - origins[b, 1])
+            fz += (p[c] + ps) * (sub[k, c, 2] - origins[b, 2])
+        Sk = vec(S, k)
+        m = cross((fx, fy, fz), Sk)
+        wrench[b, 0] -= m[0] / 12.0
+        wrench[b, 1] -= m[1] / 12.0
+        wrench[b, 2] -= m[2] / 12.0
+        wrench[b, 3] -= Sk[0] * ps / 3.0
+        wrench[b, 4] -= Sk[1] * ps / 3.0
+        wrench[b, 5] -= Sk[2] * ps / 3.0
+    for b in range(origins.shape[0]):
+        for j in range(6):
+            wrench[b, j] = wrench[b, j] * fraction[b]
+    return wrench
+
+
 class Hydrostatics(Effect):
     """Hydrostatic (+ Froude–Krylov) pressure force on each hull.
 
@@ -58,6 +95,7 @@ class Hydrostatics(Effect):
         self.g = float(g)
         self.body_indices = tuple(b.body_index for b in bodies)
         self.fraction = np.array([b.displacement_fraction for b in bodies])
+        self._rho_g = self.rho * self.g  # as `panel_pressures` forms it
         self.records = module_force_record([b.name for b in bodies], "hydrostatic",
                                            "hydrostatic + Froude-Krylov pressure force")
 
@@ -69,11 +107,13 @@ class Hydrostatics(Effect):
         return w * self.fraction[:, None]
 
     def calc(self, ev) -> np.ndarray:
-        """The wrench rows (zero rows for a dry hull)."""
+        """The wrench rows (zero rows for a dry hull): `wrenches_of` in one compiled
+        call."""
         ws = ev.results["wetted_surface"]
-        if ws.panels.is_dry:
-            return np.zeros((len(self.body_indices), 6))
-        return self.wrenches_of(ws, ev.waves)
+        P = ws.panels
+        return _hydrostatic_kernel(P.sub_vertices, P.sub_depths, P.sub_extra,
+                                   P.sub_area_vectors, ws.sub_body, ws.p_WBo, self._rho_g,
+                                   not ev.waves.is_still, self.fraction)
 
     @staticmethod
     def from_scenario(s, model) -> HydrostaticsSpec | None:

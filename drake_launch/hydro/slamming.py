@@ -48,7 +48,11 @@ from numba import njit
 from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import add_wrench, point_velocity, sub
 from drake_launch.forces.records import Column, Record, module_force_record
-from drake_launch.geometry.panels import AreaRates, PanelSet, wetted_area_rates
+from drake_launch.geometry.panels import (
+    AreaRates,
+    PanelSet,
+    wetted_area_rates_sparse,
+)
 from drake_launch.hydro.bodies import hydro_bodies
 from drake_launch.hydro.reference import scenario_added_mass_hulls
 
@@ -94,6 +98,19 @@ def _slam_kernel(growth, p_WG, R_WB, p_WBo, w_WB, v_WBo, u, A_C0):
         out[k, 0], out[k, 1], out[k, 2] = m[0], m[1], m[2]
         add_wrench(out, k, r, f)  # shift to Bo: m_Bo = m_G + r × f
     return out
+
+
+@njit(cache=True)
+def _slam_pass(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, v_WBo, depth, zt, zx, zy, h,
+               wet_centroid, S0, R_WB, A_C0):
+    """Still water: the area rates (`wetted_area_rates`) and `_slam_kernel` in one call;
+    returns (wrenches, net, growth, growth_point)."""
+    net, growth, point = wetted_area_rates_sparse(p_WV, vertex_body, faces, face_body, p_WBo,
+                                                  w_WB, v_WBo, depth, zt, zx, zy, h,
+                                                  wet_centroid)
+    u = np.zeros((p_WBo.shape[0], 3))
+    W = _slam_kernel(growth / S0, point, R_WB, p_WBo, w_WB, v_WBo, u, A_C0)
+    return W, net, growth, point
 
 
 class Slamming(Effect):
@@ -143,8 +160,9 @@ class Slamming(Effect):
             zt = zx = zy = self._zeros  # still water: a flat, fixed surface
         else:
             zt, zx, zy = ws.surface.zeta_t, ws.surface.zeta_x, ws.surface.zeta_y
-        return wetted_area_rates(ws.p_WV, ps.vertex_body, ps.faces, ps.face_body, ws.p_WBo, w,
-                                 v, ws.vertex_depth, zt, zx, zy, STEP, ws.wetted_centroid)
+        return AreaRates(*wetted_area_rates_sparse(
+            ws.p_WV, ps.vertex_body, ps.faces, ps.face_body, ws.p_WBo, w, v, ws.vertex_depth,
+            zt, zx, zy, STEP, ws.wetted_centroid))
 
     def state_of(self, ws, w, v, waves) -> SlammingState:
         """The slamming wrench of each hull and its wetted-area rates, for the hulls' body
@@ -159,8 +177,15 @@ class Slamming(Effect):
                                           u, self._A_C0), rates)
 
     def calc(self, ev) -> SlammingState:
-        return self.state_of(ev.results["wetted_surface"], *ev.velocity(self._bodies),
-                             ev.waves)
+        ws = ev.results["wetted_surface"]
+        w, v = ev.velocity(self._bodies)
+        if ws.surface is not None:
+            return self.state_of(ws, w, v, ev.waves)
+        ps, z = self.panel_set, self._zeros
+        W, net, growth, point = _slam_pass(ws.p_WV, ps.vertex_body, ps.faces, ps.face_body,
+                                           ws.p_WBo, w, v, ws.vertex_depth, z, z, z, STEP,
+                                           ws.wetted_centroid, self._S0, ws.R_WB, self._A_C0)
+        return SlammingState(W, AreaRates(net, growth, point))
 
     def wrenches(self, result: SlammingState) -> np.ndarray:
         """(nh, 6) [m_Bo; f] of each hull, in W (zero while its wetted area shrinks)."""
@@ -181,4 +206,6 @@ class Slamming(Effect):
 
     @classmethod
     def build(cls, spec: SlammingSpec, model, wetted_surface) -> Slamming:
-        return cls(wetted_surface.bodies, list(spec.hulls), wetted_surface.panel_set)
+        slam = cls(wetted_surface.bodies, list(spec.hulls), wetted_surface.panel_set)
+        slam._bodies = wetted_surface.hull_body_indices  # gathered once with the others
+        return slam
