@@ -167,6 +167,8 @@ class HullForces(LeafSystem):
         self.body_indices = list(dict.fromkeys(rows))
         self._slot = np.array([self.body_indices.index(i) for i in rows], np.int64)
         self._n_rows = len(rows)
+        self._nb = len(self.body_indices)
+        self._calls = [(e, b > a) for e, (a, b) in zip(self.effects, self._spans, strict=True)]
         self._forces = ForceList(self.body_indices)
         # Continuous states of the effects.
         self._state_spans = {}
@@ -297,15 +299,16 @@ class HullForces(LeafSystem):
 
     def calc_pass(self, context) -> Pass:
         ev = self.evaluation(context)
-        rows = np.zeros((self._n_rows, 6))
-        for e, (a, b) in zip(self.effects, self._spans, strict=True):
-            result = e.calc(ev)
-            ev.results[e.NAME] = result
-            if b > a:
-                rows[a:b] = e.wrenches(result)
-        for port, a, b in self._extra:
-            rows[a:b] = port.Eval(context).reshape(-1, 6)
-        net = sum_rows(rows, self._slot, len(self.body_indices))
+        results = ev.results
+        parts = []
+        for e, with_rows in self._calls:
+            result = results[e.NAME] = e.calc(ev)
+            if with_rows:
+                parts.append(e.wrenches(result))
+        for port, _, _ in self._extra:
+            parts.append(port.Eval(context).reshape(-1, 6))
+        rows = np.concatenate(parts) if parts else np.zeros((0, 6))
+        net = sum_rows(rows, self._slot, self._nb)
         solution = None
         if self.solve is not None:
             lists = self._lists.Eval(context) if self._lists is not None else ()

@@ -405,19 +405,24 @@ class AddedMass:
         X_all, bias = self._X, self._bias
         waves = ev.waves
         water = waves is not None and not waves.is_still
+        in_water = []
         for k, h in enumerate(self.hulls):
             if areas[h.area_index] <= 0.0:  # dry (S0 > 0: S/S0 > 0 exactly when S > 0)
                 continue
-            i = self._hull_index[k]
-            X_all[k] = ev.X_WB[i]
-            R = X_all[k, :, :3].copy()  # contiguous, as the product always saw it
+            X_all[k] = ev.X_WB[self._hull_index[k]]
             bias[k] = plant.CalcBiasSpatialAcceleration(
                 ctx, kV, self._hull_frames[k], h.p_BoBcm_B, self._world,
                 self._world).get_coeffs()
             if water and h.water_acceleration:
-                # A (V̇ − U̇_w): the water's acceleration enters like a bias, subtracted.
-                p_cm = R @ h.p_BoBcm_B + X_all[k, :, 3]
-                bias[k, 3:] -= waves.acceleration(p_cm[None, :])[0]
+                in_water.append(k)
+        if in_water:
+            # A (V̇ − U̇_w): the water's acceleration at each wet hull's Bcm enters like a
+            # bias, subtracted (one evaluation of the sea for all of them).
+            p_cm = np.array([X_all[k, :, :3].copy() @ self.hulls[k].p_BoBcm_B + X_all[k, :, 3]
+                             for k in in_water])
+            a_w = waves.acceleration(p_cm)
+            for r, k in enumerate(in_water):
+                bias[k, 3:] -= a_w[r]
         rows = self._moving_rows
         if wrenches is None:
             wrenches, rows = self._no_wrench, self._no_rows
