@@ -376,26 +376,32 @@ def _cmd_bem(args) -> int:
     import math
 
     s = _load(args)
-    from drake_launch.hydro import bem
+    from drake_launch.hydro.bem.coefficients import (
+        bem_coefficients,
+        heave_pitch_stiffness,
+        natural_frequency,
+    )
+    from drake_launch.hydro.bem.request import HEAVE, PITCH, scenario_bem_requests
+    from drake_launch.hydro.bem.store import find_stored, shipped_dir
     from drake_launch.model.layout import make_layout
 
-    requests = bem.scenario_bem_requests(s, make_layout(s))
+    requests = scenario_bem_requests(s, make_layout(s))
     inertia = {"module": (s.module.mass, s.module.inertia[1]),
                "pontoon": (s.pontoon.mass, s.pontoon.inertia[1])}
     for name, req in requests.items():
-        found = bem.find_stored(req)
-        where = ("shipped" if found is not None and found.parent == bem.shipped_dir()
+        found = find_stored(req)
+        where = ("shipped" if found is not None and found.parent == shipped_dir()
                  else "cached" if found is not None else "computed")
-        c = bem.bem_coefficients(req, progress=not args.no_progress)
+        c = bem_coefficients(req, progress=not args.no_progress)
         print(f"{s.name} {name}: {where} {c.path} ({c.hull_panels} hull + {c.lid_panels} "
               f"lid panels, {c.omega.size} frequencies {c.omega[0]:g}-{c.omega[-1]:g} "
               f"rad/s, Capytaine {c.capytaine_version})")
-        stiff = bem.heave_pitch_stiffness(req)
+        stiff = heave_pitch_stiffness(req)
         print(f"  {'dof':5s} {'A_inf':>11s} {'w_n rad/s':>9s} {'T_n s':>6s} {'A(w_n)':>11s} "
               f"{'B(w_n)':>11s} {'zeta':>6s}   (free hull: own mass, hydrostatic C)")
-        for label, dof, m, k in (("heave", bem.HEAVE, inertia[name][0], stiff[0]),
-                                 ("pitch", bem.PITCH, inertia[name][1], stiff[1])):
-            nat = bem.natural_frequency(c, dof, m, k)
+        for label, dof, m, k in (("heave", HEAVE, inertia[name][0], stiff[0]),
+                                 ("pitch", PITCH, inertia[name][1], stiff[1])):
+            nat = natural_frequency(c, dof, m, k)
             head = f"  {label:5s} {c.A_inf[dof, dof]:11.4g}"
             if nat is None:
                 print(f"{head} {'-':>9s} (no w_n in the stored range)")

@@ -71,12 +71,11 @@ from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable, JointIndex
 
 from drake_launch.forces.kernels import cross, cross3
 from drake_launch.forces.records import Column, Record
-from drake_launch.hydro.bodies import hydro_bodies
-from drake_launch.hydro.reference import AddedMassHull, scenario_added_mass_hulls
+from drake_launch.hydro.assembly import HullModels
+from drake_launch.hydro.reference import AddedMassHull
 from drake_launch.model.layout import X_WS_at_rest
 from drake_launch.ship.motion import ShipMotion
 from drake_launch.ship.rao import read_rao_table
-from drake_launch.waves.sea import wave_field_for
 
 
 @dataclasses.dataclass(frozen=True)
@@ -443,11 +442,11 @@ class AddedMass:
         prescribed ship (moving at forward speed, or by its RAOs) on its path."""
         hulls = ()
         if s.effects.added_mass and (s.effects.hydrostatics or s.effects.drag):
-            hulls = tuple(scenario_added_mass_hulls(s, model, hydro_bodies(s, model)))
+            hulls = HullModels.of(model).added_mass_hulls
         prescribed = None
         if not model.ship_held and s.ship.motion in ("fixed", "rao"):
             rao = read_rao_table(s.ship.rao_table) if s.ship.motion == "rao" else None
-            field = model.cached("wave_field", lambda: wave_field_for(s))
+            field = model.wave_field
             motion = ShipMotion(field, rao, s.ship.rao_origin, X_WS_at_rest(s),
                                 s.ship.forward_speed)
             prescribed = (model.bodies["ship"], motion, s.ship.tracking_frequency)

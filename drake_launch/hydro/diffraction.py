@@ -3,8 +3,9 @@
 The incident-wave (Froude–Krylov) pressure is integrated on the wetted panels
 (`hydrostatics.py`, exact and nonlinear in the hull's pose); what linear potential theory
 adds is the scattered wave's force, the diffraction force of the BEM solution
-(`bem.BemCoefficients.F_diffraction`: per unit amplitude, body axes at the centre of mass,
-phase referenced at the origin of W with the hull at its reference pose). For the sea's
+(`bem.coefficients.BemCoefficients.F_diffraction`: per unit amplitude, body axes at the
+centre of mass, phase referenced at the origin of W with the hull at its reference pose).
+For the sea's
 components ζ_i = a_i r(t) cos(k_i·x − ω_i t + φ_i) (r the start-up ramp):
 
     F_B(t) = (S/S0) Σ_i Re[ a_i r(t) e^{iφ_i} F̂(ω_i, β_i − ψ) e^{i k_i·Δ} e^{−iω_i t} ]
@@ -34,8 +35,8 @@ from numba import njit
 
 from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import module_force_record
+from drake_launch.hydro.assembly import HullModels
 from drake_launch.waves.field import WaveField
-from drake_launch.waves.sea import wave_field_for
 
 
 @dataclasses.dataclass(frozen=True)
@@ -210,17 +211,17 @@ class Diffraction(Effect):
     @staticmethod
     def from_scenario(s, model) -> DiffractionSpec | None:
         """Present in waves for the hulls on the `bem` model."""
-        from drake_launch.hydro.bem_model import diffraction_hulls
-
-        field = model.cached("wave_field", lambda: wave_field_for(s))
+        field = model.wave_field
         if field.is_still:
             return None
-        hulls = diffraction_hulls(s, model)
+        hulls = [DiffractionHull(h.name, h.body_index, h.p_BoBcm_B, h.S0, h.area_index,
+                                 np.asarray(h.coefficients.X_WB, float), h.coefficients.omega,
+                                 h.coefficients.directions, h.coefficients.F_diffraction)
+                 for h in HullModels.of(model).bem_hulls]
         for h in hulls:
             warn_beyond_bem_frequencies(h, field)
         return DiffractionSpec(tuple(hulls)) if hulls else None
 
     @classmethod
     def build(cls, spec: DiffractionSpec, model, wetted_surface) -> Diffraction:
-        field = model.cached("wave_field", lambda: wave_field_for(model.scenario))
-        return cls(list(spec.hulls), len(wetted_surface.bodies), field)
+        return cls(list(spec.hulls), len(wetted_surface.bodies), model.wave_field)

@@ -213,7 +213,8 @@ def reference_poses(s, layout) -> dict:
 def added_mass_hulls(s, layout, hydro_bodies, bem_coefficients=None):
     """The `AddedMassHull` of every hull in ``hydro_bodies`` (the WettedSurface order):
     A0 from strip theory (or the scenario's override) for a `paper` hull, A∞ for a hull
-    with BEM coefficients (``bem_coefficients``: name → `bem.BemCoefficients`)."""
+    with BEM coefficients (``bem_coefficients``: name → `bem.coefficients.BemCoefficients`;
+    a build's are `assembly.HullModels.added_mass_hulls`)."""
     bem = bem_coefficients or {}
     rho = s.environment.water_density
     poses = reference_poses(s, layout)
@@ -235,12 +236,3 @@ def added_mass_hulls(s, layout, hydro_bodies, bem_coefficients=None):
                                    ref.wetted_area, k, wetted_centroid_B(hb.hull, ref.X_WB),
                                    water_acceleration=hb.name not in bem))
     return hulls
-
-
-def scenario_added_mass_hulls(s, model, hydro_bodies) -> list:
-    """`added_mass_hulls` of a Diagram build, computed once per build (`PlantModel.memo`):
-    the added-mass solve and slamming read the same hulls."""
-    from drake_launch.hydro.bem_model import scenario_coefficients
-
-    return model.cached("added_mass_hulls", lambda: added_mass_hulls(
-        s, model.layout, hydro_bodies, scenario_coefficients(s, model)))

@@ -49,8 +49,7 @@ from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import add_wrench, point_velocity, sub
 from drake_launch.forces.records import Column, Record, module_force_record
 from drake_launch.geometry.panels import AreaRates, PanelSet, wetted_area_rates
-from drake_launch.hydro.bodies import hydro_bodies
-from drake_launch.hydro.reference import scenario_added_mass_hulls
+from drake_launch.hydro.assembly import HullModels
 
 STEP = 1e-4
 
@@ -177,7 +176,7 @@ class Slamming(Effect):
         """Present with `effects.slamming` where there are wetted panels."""
         if not (s.effects.slamming and (s.effects.hydrostatics or s.effects.drag)):
             return None
-        return SlammingSpec(tuple(scenario_added_mass_hulls(s, model, hydro_bodies(s, model))))
+        return SlammingSpec(HullModels.of(model).added_mass_hulls)
 
     @classmethod
     def build(cls, spec: SlammingSpec, model, wetted_surface) -> Slamming:

@@ -10,8 +10,10 @@ body), the ramp on the revolute `ramp_hinge` about +y_S (or welded at
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from pathlib import Path
+from typing import TypeVar
 
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -19,6 +21,10 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from drake_launch.model import sdf
 from drake_launch.model.layout import Layout, X_WS_at_rest, initial_module_pose, make_layout
 from drake_launch.scenario.schema import Scenario
+from drake_launch.waves.field import WaveField
+from drake_launch.waves.sea import wave_field_for
+
+T = TypeVar("T")
 
 
 @dataclasses.dataclass
@@ -33,8 +39,11 @@ class PlantModel:
         hinge: the RevoluteJoint `ramp_hinge`, or None when the ramp is locked.
         ship_held: the ship is welded to the world.
         model_path: the SDFormat file that was loaded.
-        memo: per-build results shared between effects' `from_scenario` (e.g. the added
-            mass of every hull, which both the added-mass solve and slamming read).
+        wave_field: the scenario's sea, made once per build (`wave_field`).
+
+    What the layers above derive once per build and share between effects (the hulls'
+    hydrodynamic models, `hydro.assembly.HullModels`) is kept with it by type
+    (`derived`).
     """
 
     scenario: Scenario
@@ -45,7 +54,7 @@ class PlantModel:
     hinge: object
     ship_held: bool
     model_path: Path
-    memo: dict = dataclasses.field(default_factory=dict)
+    _derived: dict = dataclasses.field(default_factory=dict, init=False, repr=False)
 
     def index(self, name: str) -> int:
         """BodyIndex (as int) of body ``name``."""
@@ -54,11 +63,19 @@ class PlantModel:
     def has(self, name: str) -> bool:
         return name in self.bodies
 
-    def cached(self, key: str, make):
-        """``make()`` once per build, its value kept under ``key`` in `memo`."""
-        if key not in self.memo:
-            self.memo[key] = make()
-        return self.memo[key]
+    @functools.cached_property
+    def wave_field(self) -> WaveField:
+        """The scenario's sea (`waves.sea.wave_field_for`), made once per build: the waves'
+        source, the prescribed ship and the diffraction force read the same field."""
+        return wave_field_for(self.scenario)
+
+    def derived(self, cls: type[T]) -> T:
+        """The one ``cls(self)`` of this build, made at the first ask (e.g.
+        `hydro.assembly.HullModels`): a higher layer's per-build object, kept here without
+        the model knowing its type."""
+        if cls not in self._derived:
+            self._derived[cls] = cls(self)
+        return self._derived[cls]
 
 
 def build_plant(builder, s: Scenario) -> PlantModel:

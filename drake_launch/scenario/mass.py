@@ -8,6 +8,7 @@ once; a user mesh's hull is checked with the same function once the mesh is read
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -43,7 +44,7 @@ def check_mass_properties(s, name: str, vertices_B, volume: float,
     lo, hi = MEAN_DENSITY_RANGE
     rho = m / volume
     if not lo <= rho <= hi:
-        k_lo, k_hi = _mass_range(name)[2]["range"]  # shown within the key's own
+        k_lo, k_hi = _mass_range(sec)  # shown within the key's own
         raise ScenarioError(source, f"{name}.mass",
                             f"{m:g} kg in the {volume:.4g} m^3 inside its hull is a mean "
                             f"density of {rho:.3g} kg/m^3; allowed [{lo:g}, {hi:g}] kg/m^3, "
@@ -65,11 +66,10 @@ def check_mass_properties(s, name: str, vertices_B, volume: float,
                 " m for this hull")
 
 
-
-def _mass_range(name: str):
-    from drake_launch.scenario.load import field_meta  # the loader imports this module
-
-    return field_meta(f"{name}.mass")
+def _mass_range(section) -> tuple[float, float]:
+    """(lo, hi) [kg] of the scenario key ``<section>.mass``, from its schema field."""
+    (field,) = (f for f in dataclasses.fields(section) if f.name == "mass")
+    return field.metadata["range"]
 
 
 def box_bounds(s, name: str) -> tuple[np.ndarray, np.ndarray]:

@@ -76,7 +76,7 @@ class ModuleConfig:
         "bem", choices=("bem", "paper"),
         doc="bem: BEM coefficients (Capytaine): A-infinity as added mass, radiation memory "
         "of B(omega), BEM diffraction in waves; paper: strip theory and eq. 18, no "
-        "radiation damping (hydro/bem_model.py)")
+        "radiation damping (hydro/assembly.py)")
     panel_size: float = P(1.0, 0.05, 10.0,
                           "largest panel side of the generated box hull; the pressure "
                           "integral is exact at any size, 1 m resolves drag and wetting", "m")

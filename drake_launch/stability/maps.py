@@ -92,12 +92,13 @@ MAX_BEM_CHECKS = 100
 
 
 def bem_solves_needed(s, hinge_heights, stations, volumes, sea_level=0.0) -> int | None:
-    """How many BEM solves (Capytaine, `hydro.bem`) the map's points need because their
+    """How many BEM solves (Capytaine, `hydro.bem.solve`) the map's points need because their
     hull's reference state is in neither the shipped files nor the cache: 0 when no hull
     is on the `bem` model; None when there are more than MAX_BEM_CHECKS distinct (hinge
     height, pontoon volume) pairs to look at."""
-    from drake_launch.hydro import bem
-    from drake_launch.hydro.bem_model import BEM_HULLS, hydrodynamic_model
+    from drake_launch.hydro.assembly import BEM_HULLS, hydrodynamic_model
+    from drake_launch.hydro.bem.request import scenario_bem_requests
+    from drake_launch.hydro.bem.store import find_stored
     from drake_launch.model.layout import make_layout
     from drake_launch.stability.equilibrium import stability_scenario
 
@@ -115,11 +116,11 @@ def bem_solves_needed(s, hinge_heights, stations, volumes, sea_level=0.0) -> int
         st = module_station if k == 0 else None
         try:
             sc = stability_scenario(s, st, h, sea_level, v)
-            reqs = bem.scenario_bem_requests(sc, make_layout(sc))
+            reqs = scenario_bem_requests(sc, make_layout(sc))
         except Exception:  # noqa: S112 - that point fails in the map and says why there
             continue
         for name, req in reqs.items():
-            if name in hulls and bem.find_stored(req) is None:
+            if name in hulls and find_stored(req) is None:
                 keys.add(req.key)
     return len(keys)
 

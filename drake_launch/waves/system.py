@@ -8,7 +8,6 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from drake_launch.waves.field import WaveField, WaveSnapshot
-from drake_launch.waves.sea import wave_field_for
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,8 +50,8 @@ class Waves(LeafSystem):
     @staticmethod
     def from_scenario(s, model) -> WavesSpec:
         """Always present (still water is a sea too). The field is built once per Diagram
-        build (`PlantModel.cached`): a prescribed ship moves in the same sea."""
-        return WavesSpec(model.cached("wave_field", lambda: wave_field_for(s)))
+        build (`PlantModel.wave_field`): a prescribed ship moves in the same sea."""
+        return WavesSpec(model.wave_field)
 
     @staticmethod
     def AddToBuilder(builder, plant, spec: WavesSpec) -> Waves:
