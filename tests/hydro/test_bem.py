@@ -1,4 +1,4 @@
-"""BEM coefficients (hydro/bem.py) against results our code did not produce: Hulme's
+"""BEM coefficients (hydro/bem/) against results our code did not produce: Hulme's
 floating hemisphere, the analytic Froude–Krylov force of a box, the Haskind relation
 (energy), exact rotations of the same mesh; storage, cache and shipped files; the module's
 heave natural frequency from the shipped data.
@@ -20,7 +20,38 @@ import trimesh
 
 from drake_launch.errors import DrakeLaunchError
 from drake_launch.geometry.hull import make_box_hull, validate_hull
-from drake_launch.hydro import bem
+from drake_launch.hydro.bem import store as bem_store
+from drake_launch.hydro.bem.coefficients import (
+    bem_coefficients,
+    coefficients_from_dataset,
+    heave_pitch_stiffness,
+    natural_frequency,
+    shift_coefficients,
+)
+from drake_launch.hydro.bem.mesh import lid_panels, waterplane_section
+from drake_launch.hydro.bem.request import (
+    HEAVE,
+    KEY_ATTR,
+    PITCH,
+    ROLL,
+    SURGE,
+    SWAY,
+    BemRequest,
+    panel_radius_for,
+    scenario_bem_requests,
+)
+from drake_launch.hydro.bem.solve import compute_bem
+from drake_launch.hydro.bem.store import (
+    CACHE_ENV,
+    BemCacheError,
+    _read_kept,
+    bem_dataset,
+    default_cache_dir,
+    find_stored,
+    read_dataset,
+    shipped_dir,
+    write_dataset,
+)
 from drake_launch.model.layout import make_layout
 from drake_launch.scenario.schema import Scenario
 from tests.conftest import SCENARIO1, Ry
@@ -49,9 +80,9 @@ def box_request(X_WB=None, com=(0.3, 0.1, -0.05), omegas=(0.8, 1.6, 2.4),
     X_WB = pose(p=(0, 0, 0.1)) if X_WB is None else X_WB
     args = dict(name="box", hull=hull, X_WB=X_WB, p_BoBcm_B=com, rho=RHO, g=G,
                 depth=math.inf, omegas=omegas, directions=directions,
-                max_panel_radius=bem.panel_radius_for(omegas[-1], G))
+                max_panel_radius=panel_radius_for(omegas[-1], G))
     args.update(kw)
-    return bem.BemRequest(**args)
+    return BemRequest(**args)
 
 
 # --------------------------------------------------------------------------------------
@@ -80,14 +111,14 @@ def uv_sphere_hull(radius, n_lat, n_lon):
 
 def _hemisphere(n_lat, radius_max, kR, cache):
     R = 1.0
-    req = bem.BemRequest(name=f"hemisphere{n_lat}", hull=uv_sphere_hull(R, n_lat, 2 * n_lat),
+    req = BemRequest(name=f"hemisphere{n_lat}", hull=uv_sphere_hull(R, n_lat, 2 * n_lat),
                          X_WB=np.eye(4), p_BoBcm_B=np.zeros(3), rho=1000.0, g=G,
                          depth=math.inf, omegas=tuple(np.sqrt(G * kR / R)), directions=(0.0,),
                          max_panel_radius=radius_max)
-    c = bem.bem_coefficients(req, cache_dir=cache)
+    c = bem_coefficients(req, cache_dir=cache)
     m = 1000.0 * 2.0 / 3.0 * math.pi * R**3
-    return (c.A[:, bem.HEAVE, bem.HEAVE] / m, c.B[:, bem.HEAVE, bem.HEAVE] / (m * c.omega),
-            c.A_inf[bem.HEAVE, bem.HEAVE] / m)
+    return (c.A[:, HEAVE, HEAVE] / m, c.B[:, HEAVE, HEAVE] / (m * c.omega),
+            c.A_inf[HEAVE, HEAVE] / m)
 
 
 def test_hemisphere_heave_converges_to_hulme(tmp_path):
@@ -143,7 +174,7 @@ def test_froude_krylov_force_of_a_box_matches_the_analytic_integral(tmp_path):
     Rz180 = np.diag([-1.0, -1.0, 1.0])
     req = box_request(X_WB=pose(Rz180, (xc, 0, 0.1)), com=(0.0, 0.0, -0.05),
                       omegas=(0.8, 1.6), directions=(0.0, math.pi), max_panel_radius=0.25)
-    c = bem.bem_coefficients(req, cache_dir=tmp_path)
+    c = bem_coefficients(req, cache_dir=tmp_path)
     k = c.wavenumber
     for i_beta, sgn in ((0, 1.0), (1, -1.0)):
         kk = sgn * k
@@ -154,8 +185,8 @@ def test_froude_krylov_force_of_a_box_matches_the_analytic_integral(tmp_path):
         my_ends = -2j * RHO * G * B * Iz * np.exp(1j * kk * xc) * np.sin(kk * L / 2)
         my_W = my_bottom + my_ends
         F = c.F_froude_krylov[i_beta]
-        np.testing.assert_allclose(F[:, bem.HEAVE], fz, rtol=2e-3)
-        np.testing.assert_allclose(F[:, bem.PITCH], -my_W, rtol=2e-3,
+        np.testing.assert_allclose(F[:, HEAVE], fz, rtol=2e-3)
+        np.testing.assert_allclose(F[:, PITCH], -my_W, rtol=2e-3,
                                    atol=2e-3 * np.abs(fz).max())
 
 
@@ -183,23 +214,23 @@ def test_yaw_by_90_degrees_gives_the_same_body_axes_coefficients(tmp_path):
     while in W the surge and sway terms trade places. Waves: β_W = β_B + 90°.
     The identity pose also pins the order: A[HEAVE, PITCH] is Capytaine's
     (Heave, Pitch) entry and A[ROLL, SWAY] its (Roll, Sway)."""
-    c0 = bem.bem_coefficients(box_request(), cache_dir=tmp_path)
-    ds0, _, _ = bem.bem_dataset(box_request(), cache_dir=tmp_path)
+    c0 = bem_coefficients(box_request(), cache_dir=tmp_path)
+    ds0, _, _ = bem_dataset(box_request(), cache_dir=tmp_path)
     am = ds0["added_mass"].sel(omega=1.6)
-    assert c0.A[1, bem.HEAVE, bem.PITCH] == am.sel(influenced_dof="Heave",
+    assert c0.A[1, HEAVE, PITCH] == am.sel(influenced_dof="Heave",
                                                    radiating_dof="Pitch").item()
-    assert c0.A[1, bem.ROLL, bem.SWAY] == am.sel(influenced_dof="Roll",
+    assert c0.A[1, ROLL, SWAY] == am.sel(influenced_dof="Roll",
                                                  radiating_dof="Sway").item()
-    assert c0.A_inf[bem.SURGE, bem.SURGE] != pytest.approx(c0.A_inf[bem.SWAY, bem.SWAY],
+    assert c0.A_inf[SURGE, SURGE] != pytest.approx(c0.A_inf[SWAY, SWAY],
                                                            rel=0.2)
     req90 = box_request(X_WB=pose(Rz90(), (0, 0, 0.1)),
                         directions=(math.pi / 2, math.pi, 3 * math.pi / 2))
-    c90 = bem.bem_coefficients(req90, cache_dir=tmp_path)
+    c90 = bem_coefficients(req90, cache_dir=tmp_path)
     _assert_same_coefficients(c0, c90, F1=c0.F_diffraction)
-    ds90, _, _ = bem.bem_dataset(req90, cache_dir=tmp_path)
+    ds90, _, _ = bem_dataset(req90, cache_dir=tmp_path)
     a90 = ds90["added_mass"].sel(omega=math.inf)
     assert a90.sel(influenced_dof="Sway", radiating_dof="Sway").item() == pytest.approx(
-        c0.A_inf[bem.SURGE, bem.SURGE], rel=1e-7)
+        c0.A_inf[SURGE, SURGE], rel=1e-7)
 
 
 def test_coefficients_about_another_centre_of_mass_are_an_exact_shift(tmp_path):
@@ -209,10 +240,10 @@ def test_coefficients_about_another_centre_of_mass_are_an_exact_shift(tmp_path):
     shipped file."""
     a = box_request(com=(0.3, 0.1, -0.05))
     b_com = np.array([-0.7, 0.0, 0.2])
-    ds_b = bem.compute_bem(box_request(com=b_com))
-    direct = bem.coefficients_from_dataset(ds_b)
-    shifted = bem.bem_coefficients(a, cache_dir=tmp_path)  # about a's centre
-    shifted = bem.shift_coefficients(shifted, b_com)
+    ds_b = compute_bem(box_request(com=b_com))
+    direct = coefficients_from_dataset(ds_b)
+    shifted = bem_coefficients(a, cache_dir=tmp_path)  # about a's centre
+    shifted = shift_coefficients(shifted, b_com)
     for name in ("A", "B", "A_inf", "A_0", "F_diffraction", "F_froude_krylov"):
         x, y = getattr(shifted, name), getattr(direct, name)
         np.testing.assert_allclose(x, y, rtol=1e-6, atol=1e-6 * np.abs(y).max(), err_msg=name)
@@ -226,7 +257,7 @@ def test_tilted_body_frame_gives_the_rotated_tensors(tmp_path):
     from the rotation, independently of the module's transform), and the centre of
     mass must be the same point."""
     level = box_request()
-    c_lev = bem.bem_coefficients(level, cache_dir=tmp_path)
+    c_lev = bem_coefficients(level, cache_dir=tmp_path)
     a = math.radians(21.7)
     R = Ry(a)
     p = np.array([0.0, 0.0, 0.1])
@@ -236,7 +267,7 @@ def test_tilted_body_frame_gives_the_rotated_tensors(tmp_path):
     hull_B = dataclasses.replace(box, vertices_B=(box.vertices_B + p) @ R)  # Rᵀ p_W
     tilted = box_request(X_WB=X, hull=hull_B, com=R.T @ com_W)
     np.testing.assert_allclose(tilted.vertices_W, level.vertices_W, atol=1e-12)
-    c_t = bem.bem_coefficients(tilted, cache_dir=tmp_path)
+    c_t = bem_coefficients(tilted, cache_dir=tmp_path)
     T = np.zeros((6, 6))
     T[:3, :3] = T[3:, 3:] = R
     rot = lambda M: T.T @ M @ T  # noqa: E731
@@ -244,7 +275,7 @@ def test_tilted_body_frame_gives_the_rotated_tensors(tmp_path):
         c_t, c_t, A1=rot(c_lev.A), B1=rot(c_lev.B), A01=rot(c_lev.A_0),
         Ainf1=rot(c_lev.A_inf), F1=c_lev.F_diffraction @ T)
     # and the heave-surge coupling that the tilt creates is really there
-    assert abs(c_t.A_inf[bem.HEAVE, bem.SURGE]) > 0.1 * c_t.A_inf[bem.HEAVE, bem.HEAVE]
+    assert abs(c_t.A_inf[HEAVE, SURGE]) > 0.1 * c_t.A_inf[HEAVE, HEAVE]
 
 
 # --------------------------------------------------------------------------------------
@@ -268,7 +299,7 @@ def test_radiation_damping_satisfies_the_haskind_relation(tmp_path):
     betas = tuple(np.linspace(0.0, 2 * math.pi, 24, endpoint=False))
     req = box_request(X_WB=pose(R, (0, 0, 0.1)), hull=hull, com=(0.2, 0.0, 0.1),
                       omegas=(1.2, 2.0), directions=betas, max_panel_radius=0.4)
-    c = bem.bem_coefficients(req, cache_dir=tmp_path)
+    c = bem_coefficients(req, cache_dir=tmp_path)
     X = c.F_diffraction + c.F_froude_krylov  # (m, n, 6)
     cg = G / (2 * c.omega)
     H = np.einsum("mni,mnj->nij", X, X.conj()).real * (2 * math.pi / len(betas))
@@ -290,7 +321,7 @@ def test_lid_is_the_waterplane_section_of_a_tilted_box():
     from the box's corners; the lid covers it exactly, its normals point down and no
     panel is wider than asked."""
     s = Scenario()
-    req = bem.scenario_bem_requests(s, make_layout(s))["pontoon"]
+    req = scenario_bem_requests(s, make_layout(s))["pontoon"]
     V = req.vertices_W
     R = req.R_WB
     c = req.X_WB[:3, 3]
@@ -300,11 +331,11 @@ def test_lid_is_the_waterplane_section_of_a_tilted_box():
     x_bot = (c - n_top * h / 2) @ n_top / n_top[0]
     x_lo, x_hi = sorted((x_top, x_bot))
     x_lo = max(x_lo, V[:, 0].min())
-    region = bem.waterplane_section(req)
+    region = waterplane_section(req)
     assert region.area == pytest.approx((x_hi - x_lo) * s.pontoon.breadth, rel=1e-9)
     assert region.bounds[0] == pytest.approx(x_lo, abs=1e-9)
     assert region.bounds[2] == pytest.approx(x_hi, abs=1e-9)
-    lv, lf = bem.lid_panels(region, 0.3)
+    lv, lf = lid_panels(region, 0.3)
     tri = np.concatenate([lv[f][[0, k, k + 1]][None] for f in lf for k in range(1, len(f) - 1)])
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     assert np.all(n[:, 2] < 0)
@@ -316,12 +347,12 @@ def test_lid_is_the_waterplane_section_of_a_tilted_box():
 def test_circular_waterline_lid_covers_the_polygon():
     """A sphere's waterline (a 32-gon): cut cells are triangulated, whole ones stay quads;
     the lid's area equals the polygon's and every panel lies inside it."""
-    req = bem.BemRequest(name="s", hull=uv_sphere_hull(1.0, 8, 32), X_WB=np.eye(4),
+    req = BemRequest(name="s", hull=uv_sphere_hull(1.0, 8, 32), X_WB=np.eye(4),
                          p_BoBcm_B=np.zeros(3), rho=1000.0, g=G, depth=math.inf,
                          omegas=(1.0,), directions=(0.0,), max_panel_radius=0.2)
-    region = bem.waterplane_section(req)
+    region = waterplane_section(req)
     assert region.area == pytest.approx(0.5 * 32 * math.sin(2 * math.pi / 32), rel=1e-9)
-    lv, lf = bem.lid_panels(region, 0.2)
+    lv, lf = lid_panels(region, 0.2)
     sizes = {len(f) for f in lf}
     assert sizes == {3, 4}
     import shapely
@@ -380,26 +411,26 @@ def test_a_file_read_again_is_the_file_as_it_is_now(tmp_path):
         os.utime(path, (t, t))
 
     req = box_request(omegas=(1.0,), directions=(0.0,))
-    ds = bem.compute_bem(req)
-    p = bem.write_dataset(ds, tmp_path / "a.nc")
+    ds = compute_bem(req)
+    p = write_dataset(ds, tmp_path / "a.nc")
     settle(p, 3600)
-    bem._read_kept.cache_clear()
-    first = bem.read_dataset(p, req.key)
-    assert bem._read_kept.cache_info().currsize == 1  # kept
+    _read_kept.cache_clear()
+    first = read_dataset(p, req.key)
+    assert _read_kept.cache_info().currsize == 1  # kept
     first["added_mass"].values[...] = 0.0  # the caller's copy
-    again = bem.read_dataset(p, req.key)
+    again = read_dataset(p, req.key)
     np.testing.assert_array_equal(again["added_mass"].values, ds["added_mass"].values)
     doubled = ds.copy(deep=True)
     doubled["added_mass"] = 2.0 * ds["added_mass"]
-    bem.write_dataset(doubled, p)  # same size, a new file renamed over the old
+    write_dataset(doubled, p)  # same size, a new file renamed over the old
     settle(p, 3600)
-    np.testing.assert_array_equal(bem.read_dataset(p, req.key)["added_mass"].values,
+    np.testing.assert_array_equal(read_dataset(p, req.key)["added_mass"].values,
                                   2.0 * ds["added_mass"].values)
-    other = bem.write_dataset(ds, tmp_path / "b.nc")
+    other = write_dataset(ds, tmp_path / "b.nc")
     with open(p, "r+b") as dst, open(other, "rb") as src:  # in place: the same inode
         shutil.copyfileobj(src, dst)
     settle(p, 1800)
-    np.testing.assert_array_equal(bem.read_dataset(p, req.key)["added_mass"].values,
+    np.testing.assert_array_equal(read_dataset(p, req.key)["added_mass"].values,
                                   ds["added_mass"].values)
 
 
@@ -411,52 +442,52 @@ def test_storage_round_trip_keeps_complex_values_and_reads_capytaines_files(tmp_
     from capytaine.io.xarray import merge_complex_values
 
     req = box_request(omegas=(1.0,), directions=(0.0, 1.0))
-    ds = bem.compute_bem(req)
-    p = bem.write_dataset(ds, tmp_path / "a.nc")
-    back = bem.read_dataset(p, req.key)
+    ds = compute_bem(req)
+    p = write_dataset(ds, tmp_path / "a.nc")
+    back = read_dataset(p, req.key)
     for v in ds.data_vars:
         assert back[v].dtype == ds[v].dtype
         np.testing.assert_array_equal(back[v].values, ds[v].values)
     assert np.iscomplexobj(back["diffraction_force"].values)
-    assert back.attrs[bem.KEY_ATTR] == req.key
+    assert back.attrs[KEY_ATTR] == req.key
     with xr.open_dataset(p, engine="scipy") as raw:
         theirs = merge_complex_values(raw.load())
     np.testing.assert_array_equal(theirs["diffraction_force"].values,
                                   ds["diffraction_force"].values)
     cpt.export_dataset(str(tmp_path / "cpt.nc"), ds)
     np.testing.assert_array_equal(
-        bem.read_dataset(tmp_path / "cpt.nc")["excitation_force"].values,
+        read_dataset(tmp_path / "cpt.nc")["excitation_force"].values,
         ds["excitation_force"].values)
     assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temp left
 
 
 def test_cache_hit_does_not_solve_again_and_a_foreign_file_is_refused(tmp_path, monkeypatch):
     req = box_request(omegas=(1.0,), directions=(0.0,))
-    first = bem.bem_coefficients(req, cache_dir=tmp_path)
+    first = bem_coefficients(req, cache_dir=tmp_path)
     assert first.path == tmp_path / req.file_name
 
     def no_solve(*a, **k):
         raise AssertionError("solved again")
 
-    monkeypatch.setattr(bem, "compute_bem", no_solve)
-    again = bem.bem_coefficients(req, cache_dir=tmp_path)
+    monkeypatch.setattr(bem_store, "compute_bem", no_solve)  # where bem_dataset looks
+    again = bem_coefficients(req, cache_dir=tmp_path)
     np.testing.assert_array_equal(again.A, first.A)
     # another request's file under this request's name: refused, not used
     other = box_request(omegas=(1.0,), directions=(0.0,), rho=1000.0)
     (tmp_path / other.file_name).write_bytes((tmp_path / req.file_name).read_bytes())
-    with pytest.raises(bem.BemCacheError, match="does not match"):
-        bem.bem_coefficients(other, cache_dir=tmp_path)
+    with pytest.raises(BemCacheError, match="does not match"):
+        bem_coefficients(other, cache_dir=tmp_path)
     # a truncated file: a clear error too
     (tmp_path / other.file_name).write_bytes(b"CDF\x02 truncated")
-    with pytest.raises(bem.BemCacheError, match="not a readable"):
-        bem.bem_coefficients(other, cache_dir=tmp_path)
+    with pytest.raises(BemCacheError, match="not a readable"):
+        bem_coefficients(other, cache_dir=tmp_path)
 
 
 def test_cache_folder_follows_the_environment(tmp_path, monkeypatch):
-    monkeypatch.setenv(bem.CACHE_ENV, str(tmp_path / "c"))
-    assert bem.default_cache_dir() == tmp_path / "c" / "bem"
-    monkeypatch.delenv(bem.CACHE_ENV)
-    assert bem.default_cache_dir().parts[-2:] == ("drake-launch", "bem")
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path / "c"))
+    assert default_cache_dir() == tmp_path / "c" / "bem"
+    monkeypatch.delenv(CACHE_ENV)
+    assert default_cache_dir().parts[-2:] == ("drake-launch", "bem")
 
 
 # --------------------------------------------------------------------------------------
@@ -466,7 +497,7 @@ def test_cache_folder_follows_the_environment(tmp_path, monkeypatch):
 
 def _default_requests():
     s = Scenario()
-    return s, bem.scenario_bem_requests(s, make_layout(s))
+    return s, scenario_bem_requests(s, make_layout(s))
 
 
 def test_shipped_files_are_the_default_requests():
@@ -476,17 +507,17 @@ def test_shipped_files_are_the_default_requests():
     s, reqs = _default_requests()
     assert set(reqs) == {"module", "pontoon"}
     for req in reqs.values():
-        path = bem.shipped_dir() / req.file_name
+        path = shipped_dir() / req.file_name
         assert path.is_file(), f"{path} missing: regenerate models/bem (README.md there)"
-        ds = bem.read_dataset(path, req.key)
-        c = bem.coefficients_from_dataset(ds, path)
+        ds = read_dataset(path, req.key)
+        c = coefficients_from_dataset(ds, path)
         np.testing.assert_allclose(c.omega, req.omegas, rtol=1e-12)
         np.testing.assert_allclose(c.directions, req.directions, rtol=1e-12)
         np.testing.assert_allclose(c.X_WB, req.X_WB, atol=1e-12)
         assert (c.rho, c.g, c.depth) == (req.rho, req.g, req.depth)
-        assert bem.find_stored(req) == path
+        assert find_stored(req) == path
         assert path.stat().st_size < 1_000_000
-    shipped = {p.name for p in bem.shipped_dir().glob("*.nc")}
+    shipped = {p.name for p in shipped_dir().glob("*.nc")}
     assert shipped == {r.file_name for r in reqs.values()}  # no stale files
 
 
@@ -507,14 +538,14 @@ def no_capytaine(monkeypatch):
 
 def test_shipped_files_read_without_capytaine(no_capytaine):
     _, reqs = _default_requests()
-    c = bem.bem_coefficients(reqs["module"])
-    assert c.path.parent == bem.shipped_dir()
+    c = bem_coefficients(reqs["module"])
+    assert c.path.parent == shipped_dir()
     assert "capytaine" not in sys.modules
 
 
 def test_a_solve_without_capytaine_names_the_extra(tmp_path, no_capytaine):
     with pytest.raises(DrakeLaunchError, match=r"pip install 'drake-launch\[bem\]'") as e:
-        bem.bem_coefficients(box_request(), cache_dir=tmp_path)
+        bem_coefficients(box_request(), cache_dir=tmp_path)
     assert "\n" not in str(e.value)
 
 
@@ -527,7 +558,7 @@ def test_cli_bem_without_capytaine_exits_2_in_one_line(tmp_path):
             f"sys.exit(main(['bem', {str(SCENARIO1)!r}, '--set', 'module.length=10', "
             "'--no-progress']))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       env={**__import__("os").environ, bem.CACHE_ENV: str(tmp_path)})
+                       env={**__import__("os").environ, CACHE_ENV: str(tmp_path)})
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "drake-launch[bem]" in lines[0], p.stderr
@@ -536,7 +567,7 @@ def test_cli_bem_without_capytaine_exits_2_in_one_line(tmp_path):
 def test_cli_bem_prints_the_shipped_files_and_the_table(tmp_path):
     p = subprocess.run([sys.executable, "-m", "drake_launch.cli", "bem", str(SCENARIO1),
                         "--no-progress"], capture_output=True, text=True,
-                       env={**__import__("os").environ, bem.CACHE_ENV: str(tmp_path)})
+                       env={**__import__("os").environ, CACHE_ENV: str(tmp_path)})
     assert p.returncode == 0, p.stderr
     out = p.stdout
     for word in ("module: shipped", "pontoon: shipped", "heave", "pitch", "A_inf"):
@@ -559,14 +590,14 @@ def test_module_heave_natural_frequency_from_the_shipped_data():
     shipped mesh: see the asserted values (periods within 2 %, A33 within 3 %, ζ within
     10 % of the issue's, which had a coarser 504-panel mesh)."""
     s, reqs = _default_requests()
-    c = bem.bem_coefficients(reqs["module"])
+    c = bem_coefficients(reqs["module"])
     C33 = RHO * G * s.module.length * s.module.breadth
-    assert bem.heave_pitch_stiffness(reqs["module"])[0] == pytest.approx(C33, rel=1e-6)
-    wn, a33, b33, zeta = bem.natural_frequency(c, bem.HEAVE, s.module.mass, C33)
+    assert heave_pitch_stiffness(reqs["module"])[0] == pytest.approx(C33, rel=1e-6)
+    wn, a33, b33, zeta = natural_frequency(c, HEAVE, s.module.mass, C33)
     assert 2 * math.pi / wn == pytest.approx(3.08, rel=0.02)
     assert a33 == pytest.approx(1.24e5, rel=0.03)
     assert zeta == pytest.approx(0.2, rel=0.10)
     # the identity it came from, and damping that has decayed at the top frequency
     assert wn**2 * (s.module.mass + a33) == pytest.approx(C33, rel=1e-9)
-    b = c.B[:, bem.HEAVE, bem.HEAVE]
+    b = c.B[:, HEAVE, HEAVE]
     assert b[-1] < 0.08 * b.max()

@@ -20,9 +20,17 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from scipy.integrate import cumulative_trapezoid
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
-from drake_launch.hydro import bem
-from drake_launch.hydro.bem_model import symmetrised
-from drake_launch.hydro.radiation import cached_fit, check_passivity
+from drake_launch.hydro.bem.coefficients import (
+    bem_coefficients,
+    heave_pitch_stiffness,
+    natural_frequency,
+    symmetrised,
+)
+from drake_launch.hydro.bem.memory import RadiationFitWarning, cached_fit
+from drake_launch.hydro.bem.passivity import check_passivity
+from drake_launch.hydro.bem.request import HEAVE, NAVAL_DOFS, PITCH, SURGE, scenario_bem_requests
+from drake_launch.hydro.bem.solve import capytaine_body
+from drake_launch.hydro.bem.store import find_stored, read_dataset
 from drake_launch.model.layout import make_layout
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario
@@ -39,8 +47,8 @@ def afloat(*extra):
 
 
 def coefficients(s):
-    req = bem.scenario_bem_requests(s, make_layout(s))["module"]
-    return req, symmetrised(bem.bem_coefficients(req), req.hull)
+    req = scenario_bem_requests(s, make_layout(s))["module"]
+    return req, symmetrised(bem_coefficients(req), req.hull)
 
 
 def frequency_domain_free_decay(c, dofs, M, C, x0, t, w_max=60.0, n=30001):
@@ -111,8 +119,8 @@ def test_free_decay_against_the_frequency_domain_solution(decays):
     s, heave, pitch = decays
     req, c = coefficients(s)
     m = s.module
-    C_heave, C_pitch = bem.heave_pitch_stiffness(req)
-    dofs = [bem.SURGE, bem.HEAVE, bem.PITCH]
+    C_heave, C_pitch = heave_pitch_stiffness(req)
+    dofs = [SURGE, HEAVE, PITCH]
     M = np.diag([m.mass, m.mass, m.inertia[1]])
     C = np.diag([0.0, C_heave, C_pitch])
     z = heave["module_z"] - (heave["module_z"][0] + 0.02)  # from the equilibrium
@@ -145,7 +153,7 @@ def damped_oscillation_fit(t, y, zeta0, w0):
 
 def test_free_decay_against_the_single_dof_estimates(decays):
     """The issue's frequency-domain estimates of one uncoupled dof: ω_n from
-    ω²(M + A(ω)) = C and ζ = B(ω_n) / (2 ω_n (M + A(ω_n))) (`bem.natural_frequency`).
+    ω²(M + A(ω)) = C and ζ = B(ω_n) / (2 ω_n (M + A(ω_n))) (`natural_frequency`).
 
     - The free decay's period is the damped one, T_n / √(1 − ζ²): within 3 % in heave and
       pitch (observed +2.0 %, +1.2 %).
@@ -171,8 +179,8 @@ def test_free_decay_against_the_single_dof_estimates(decays):
     s, heave, pitch = decays
     req, c = coefficients(s)
     m = s.module
-    C_heave, C_pitch = bem.heave_pitch_stiffness(req)
-    dofs = [bem.SURGE, bem.HEAVE, bem.PITCH]
+    C_heave, C_pitch = heave_pitch_stiffness(req)
+    dofs = [SURGE, HEAVE, PITCH]
     M = np.diag([m.mass, m.mass, m.inertia[1]])
     C = np.diag([0.0, C_heave, C_pitch])
     z = heave["module_z"] - (heave["module_z"][0] + 0.02)
@@ -180,13 +188,13 @@ def test_free_decay_against_the_single_dof_estimates(decays):
     th = np.radians(pitch["module_pitch_deg"])
     th_fd = frequency_domain_free_decay(c, dofs, M, C, np.array([0, 0, math.radians(1.0)]),
                                         pitch.time)[:, 2]
-    for dof, inertia, K, t, y, y_fd in ((bem.HEAVE, m.mass, C_heave, heave.time, z, z_fd),
-                                        (bem.PITCH, m.inertia[1], C_pitch, pitch.time, th,
+    for dof, inertia, K, t, y, y_fd in ((HEAVE, m.mass, C_heave, heave.time, z, z_fd),
+                                        (PITCH, m.inertia[1], C_pitch, pitch.time, th,
                                          th_fd)):
-        wn, _, _, zeta = bem.natural_frequency(c, dof, inertia, K)
+        wn, _, _, zeta = natural_frequency(c, dof, inertia, K)
         T, z1 = period_and_damping(t, y)
         assert T == pytest.approx(2 * math.pi / wn / math.sqrt(1 - zeta**2), rel=0.03)
-        if dof == bem.HEAVE:
+        if dof == HEAVE:
             assert z1 == pytest.approx(zeta, rel=0.15)
         for n in (2.0, 2.5, 3.0, 3.5, 4.0):
             keep = t - t[0] <= n * 2 * math.pi / wn
@@ -202,10 +210,10 @@ def test_radiation_fit_of_the_shipped_coefficients(hull):
     (L2 over the stored frequencies, trapezoid weights) of B(ω) and of A(ω) − A∞ for every
     kept entry, computed here from the realisation; stable; passive on a dense grid. The
     data are the symmetric parts (B_ij + B_ji)/2: radiation is reciprocal, and the rest is
-    the BEM mesh's own asymmetry (up to 7 % for the tilted pontoon, `bem.py`)."""
+    the BEM mesh's own asymmetry (up to 7 % for the tilted pontoon, `bem.coefficients`)."""
     s = make_scenario(*BEM)
-    req = bem.scenario_bem_requests(s, make_layout(s))[hull]
-    c = symmetrised(bem.bem_coefficients(req), req.hull)
+    req = scenario_bem_requests(s, make_layout(s))[hull]
+    c = symmetrised(bem_coefficients(req), req.hull)
     fit = cached_fit(c, tol=s.hydrodynamics.radiation_tolerance,
                      max_order=s.hydrodynamics.radiation_max_order)
     assert fit.is_stable
@@ -262,11 +270,11 @@ def test_heave_rao_in_regular_head_waves_against_capytaine(omega):
     from tests.conftest import fit_sinusoid
 
     s0 = make_scenario(*BEM)
-    req = bem.scenario_bem_requests(s0, make_layout(s0))["module"]
-    ds = bem.read_dataset(bem.find_stored(req)).sel(omega=[omega])
-    body = bem.capytaine_body(req)
+    req = scenario_bem_requests(s0, make_layout(s0))["module"]
+    ds = read_dataset(find_stored(req)).sel(omega=[omega])
+    body = capytaine_body(req)
     body.mass = s0.module.mass
-    dofs = list(bem.NAVAL_DOFS)
+    dofs = list(NAVAL_DOFS)
     inertia = xr.DataArray(np.diag([s0.module.mass] * 3 + list(s0.module.inertia)),
                            dims=["influenced_dof", "radiating_dof"],
                            coords={"influenced_dof": dofs, "radiating_dof": dofs})
@@ -304,8 +312,6 @@ def test_a_fit_that_misses_its_tolerance_is_used_with_a_warning():
     roll-yaw entry at 6.4 % at order 16), the fit the search ends with is kept, stable and
     passive, and the build warns once per such hull, naming the hull, the entries and both
     keys. Here the module's entries at order 2 at most."""
-    from drake_launch.hydro.radiation import RadiationFitWarning
-
     s = make_scenario(*BEM, "hydrodynamics.radiation_max_order=2")
     with pytest.warns(RadiationFitWarning) as caught:
         ld = make_launch_diagram(s)
@@ -313,7 +319,7 @@ def test_a_fit_that_misses_its_tolerance_is_used_with_a_warning():
     assert sum(t.startswith("radiation fit of the module hull: ") for t in text) == 1
     assert all("hydrodynamics.radiation_tolerance" in t
                and "hydrodynamics.radiation_max_order" in t for t in text)
-    fits = {h.name: h.fit for h in ld.systems["radiation"].hulls}
+    fits = {h.name: h.fit for h in ld.effects["radiation"].hulls}
     fit = fits["module"]
     assert not fit.within_tol and max(e.order for e in fit.entries) <= 2
     assert fit.is_stable and check_passivity(fit).passive

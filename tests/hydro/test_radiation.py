@@ -1,26 +1,33 @@
 """Radiation memory: the kernel against an analytic impulse response, the fit against a
 known rational kernel and against Capytaine (B, A − A∞, Ogilvie's relation), passivity
-(detection and repair), and the Drake system against the fit's steady-state response."""
+(detection and repair) (`hydro.bem.memory`, `rational`, `passivity`), and the `Radiation`
+effect against the fit's steady-state response, on hand-built arrays (its state equation
+integrated by scipy) and hosted by `HullForces` where a Diagram is needed (its ports,
+the linearisation)."""
 
 from __future__ import annotations
 
 import pathlib
+import types
 
 import numpy as np
 import pytest
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.framework import DiagramBuilder
+from scipy.integrate import solve_ivp
 
+from drake_launch.diagram.hull_forces import Evaluation, HullForces
 from drake_launch.errors import DrakeLaunchError
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import cross3
 from drake_launch.hydro import radiation as rad
+from drake_launch.hydro.bem import memory, passivity, rational
 from drake_launch.stability.linearize import central_difference
+from drake_launch.waves.field import WaveField
+from drake_launch.waves.system import Waves
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "data" / "radiation_box.npz"
 
@@ -53,11 +60,11 @@ def box():
 
 @pytest.fixture(scope="module")
 def box_fit(box):
-    return rad.fit_radiation(box["omega"], box["A"], box["B"], box["A_inf"])
+    return memory.fit_radiation(box["omega"], box["A"], box["B"], box["A_inf"])
 
 
 def l2(x, omega):
-    q = rad._trapezoid_weights(omega)
+    q = rational._trapezoid_weights(omega)
     return float(np.sqrt(np.sum(q * np.abs(x) ** 2)))
 
 
@@ -74,27 +81,27 @@ def test_kernel_matches_analytic_impulse_response():
     B = two_resonances(1j * w).real
     t = np.linspace(0.0, 40.0, 801)
     exact = sum(resonance_impulse(*p, t) for p in TWO)
-    K = rad.retardation_kernel(w, B, t)
+    K = memory.retardation_kernel(w, B, t)
     assert np.max(np.abs(K - exact)) < 1e-3 * exact[0]
-    K_cut = rad.retardation_kernel(w, B, t, tail_exponent=None)
+    K_cut = memory.retardation_kernel(w, B, t, tail_exponent=None)
     assert np.abs(K_cut[0] - exact[0]) > 1e-2 * exact[0]
     # matrix-valued B: the same kernel entry by entry
-    K3 = rad.retardation_kernel(w, np.stack([B, 2 * B], axis=1), t[:5])
+    K3 = memory.retardation_kernel(w, np.stack([B, 2 * B], axis=1), t[:5])
     np.testing.assert_allclose(K3, np.stack([K[:5], 2 * K[:5]], axis=1), rtol=1e-12)
 
 
 def test_kernel_rejects_bad_input():
     with pytest.raises(DrakeLaunchError, match="increasing"):
-        rad.retardation_kernel([1.0, 0.5], [0.0, 0.0], [0.0])
+        memory.retardation_kernel([1.0, 0.5], [0.0, 0.0], [0.0])
     with pytest.raises(DrakeLaunchError, match="tail_exponent"):
-        rad.retardation_kernel([0.5, 1.0], [0.0, 0.0], [0.0], tail_exponent=3)
+        memory.retardation_kernel([0.5, 1.0], [0.0, 0.0], [0.0], tail_exponent=3)
     with pytest.raises(DrakeLaunchError, match="times"):
-        rad.retardation_kernel([0.5, 1.0], [0.0, 0.0], [-1.0])
+        memory.retardation_kernel([0.5, 1.0], [0.0, 0.0], [-1.0])
     A = np.zeros((2, 6, 6))
     with pytest.raises(DrakeLaunchError, match="finite"):
-        rad.fit_radiation([0.5, 1.0], A, A + np.nan, np.zeros((6, 6)))
+        memory.fit_radiation([0.5, 1.0], A, A + np.nan, np.zeros((6, 6)))
     with pytest.raises(DrakeLaunchError, match="shapes"):
-        rad.fit_radiation([0.5, 1.0], A, A[:, :3], np.zeros((6, 6)))
+        memory.fit_radiation([0.5, 1.0], A, A[:, :3], np.zeros((6, 6)))
 
 
 # -- fit of a known rational kernel ------------------------------------------------------
@@ -103,7 +110,7 @@ def test_kernel_rejects_bad_input():
 def test_fit_recovers_rational_kernel_at_its_order():
     w = np.linspace(0.1, 6.0, 60)
     K = two_resonances(1j * w)
-    e = rad.fit_entry(w, K, 5, 5, tol=1e-6)
+    e = memory.fit_entry(w, K, 5, 5, tol=1e-6)
     assert e.order == 4  # two pairs of poles: orders 1-3 miss by > 8 %
     dense = np.geomspace(0.01, 100.0, 500)  # recovered everywhere, not only on the data
     ref = two_resonances(1j * dense)
@@ -136,13 +143,13 @@ def test_fit_radiation_on_synthetic_matrix_picks_entries_and_orders():
     K[:, 1, 5] = K[:, 5, 1] = -3 * r1 + r2
     A_inf = np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]) * 1e4
     A = A_inf + K.imag / w[:, None, None]
-    fit = rad.fit_radiation(w, A, K.real, A_inf, tol=1e-6)
+    fit = memory.fit_radiation(w, A, K.real, A_inf, tol=1e-6)
     assert [(e.i, e.j) for e in fit.entries] == [(1, 1), (1, 5), (5, 5)]
     assert fit.orders[5, 5] == 4 and fit.orders[1, 1] == 6 and fit.orders[1, 5] == 4
     assert fit.n_states == 6 + 2 * 4 + 4
     np.testing.assert_allclose(fit.frequency_response(w), K, rtol=0, atol=1e-6 * np.abs(K).max())
     np.testing.assert_allclose(fit.added_mass(w), A, rtol=1e-6)
-    assert fit.is_stable and rad.check_passivity(fit).passive and not fit.passivity_enforced
+    assert fit.is_stable and passivity.check_passivity(fit).passive and not fit.passivity_enforced
     # the state-space form is the same transfer function: C (iωI − A)⁻¹ B
     Ar, Br, Cr = fit.state_space
     wk = 1.3
@@ -160,11 +167,11 @@ def test_box_fit_within_five_percent_stable_and_passive(box, box_fit):
     # two groups (zero by the centre-plane symmetry, ~1e-8 of the diagonals in Capytaine's
     # output) are dropped; surge-heave (zero by the box's fore-aft symmetry up to the 0.15 m
     # centre-of-mass offset, which moves heave into pitch, not into surge) is dropped too.
-    names = {(rad.DOF_NAMES[e.i], rad.DOF_NAMES[e.j]) for e in fit.entries}
+    names = {(memory.DOF_NAMES[e.i], memory.DOF_NAMES[e.j]) for e in fit.entries}
     assert names == {("roll", "roll"), ("pitch", "pitch"), ("yaw", "yaw"), ("surge", "surge"),
                      ("sway", "sway"), ("heave", "heave"), ("roll", "yaw"), ("roll", "sway"),
                      ("yaw", "sway"), ("pitch", "surge"), ("pitch", "heave")}
-    K = rad.frequency_response_from_coefficients(w, box["A"], box["B"], box["A_inf"])
+    K = memory.frequency_response_from_coefficients(w, box["A"], box["B"], box["A_inf"])
     Ks = 0.5 * (K + K.transpose(0, 2, 1))
     B_fit, A_fit = fit.damping(w), fit.added_mass(w)
     for e in fit.entries:
@@ -183,7 +190,7 @@ def test_box_fit_within_five_percent_stable_and_passive(box, box_fit):
             err = l2(fit.frequency_response(w)[:, a, b] - K[:, a, b], w) / l2(K[:, a, b], w)
             assert err < 0.05 + asym
     assert fit.is_stable and np.max(fit.eigenvalues.real) < -0.05
-    chk = rad.check_passivity(fit)
+    chk = passivity.check_passivity(fit)
     assert chk.passive and chk.margin >= 0.0
     assert chk.low_frequency >= 0.0 and chk.high_frequency >= 0.0
     # an independent grid (linear, not the check's own) finds no violation either
@@ -209,7 +216,7 @@ def test_ogilvie_relation_from_damping_alone(box):
     S = np.sin(np.outer(w, t)) * q
 
     def added(tail):
-        K = rad.retardation_kernel(w, B, t, tail_exponent=tail)
+        K = memory.retardation_kernel(w, B, t, tail_exponent=tail)
         return -np.einsum("wt,tij->wij", S, K) / w[:, None, None]
 
     ref = A - A_inf
@@ -231,9 +238,9 @@ def test_non_passive_fit_is_detected_and_repaired():
     K[:, 1, 1] = 30.0 * two_resonances(s)
     K[:, 1, 5] = K[:, 5, 1] = -5.4 * two_resonances(s)  # det = (30 - 29.16) x heave²: PSD
     A_inf = np.eye(6)
-    fit = rad.fit_radiation(w, A_inf + K.imag / w[:, None, None], K.real, A_inf, tol=1e-6,
+    fit = memory.fit_radiation(w, A_inf + K.imag / w[:, None, None], K.real, A_inf, tol=1e-6,
                             passive=False)
-    assert rad.check_passivity(fit).passive
+    assert passivity.check_passivity(fit).passive
     # spoil it: a narrow negative-damping resonance at 2 rad/s in the coupling, which
     # makes B_35² > B_33 B_55 around there (the diagonals alone stay positive)
     bump = -0.03 * resonance(2.0e5, 2.0, 0.05, s)
@@ -241,17 +248,17 @@ def test_non_passive_fit_is_detected_and_repaired():
     for e in fit.entries:
         if (e.i, e.j) == (1, 5):
             poles = np.concatenate([e.poles, [-0.1 + 2.0j * np.sqrt(1 - 0.05 ** 2)]])
-            coeffs = rad._fit_residues(s, K[:, 1, 5] + bump, poles,
-                                       *rad._entry_weights(w, K[:, 1, 5] + bump), True)
-            e = rad.RadiationEntry(1, 5, poles, coeffs, 0.0, 0.0)
+            coeffs = rational._fit_residues(s, K[:, 1, 5] + bump, poles,
+                                       *rational._entry_weights(w, K[:, 1, 5] + bump), True)
+            e = memory.RadiationEntry(1, 5, poles, coeffs, 0.0, 0.0)
         bad.append(e)
-    bad = rad.RadiationFit(tuple(bad), fit.dof_scale, w, fit.K_data, A_inf, fit.tol)
-    chk = rad.check_passivity(bad)
+    bad = memory.RadiationFit(tuple(bad), fit.dof_scale, w, fit.K_data, A_inf, fit.tol)
+    chk = passivity.check_passivity(bad)
     assert not chk.passive and chk.margin < -1e-3 and abs(chk.omega_worst - 2.0) < 0.2
     Bw = bad.damping(np.array([chk.omega_worst]))[0]
     assert Bw[1, 1] > 0 and Bw[5, 5] > 0
-    fixed = rad.enforce_passivity(bad)
-    after = rad.check_passivity(fixed)
+    fixed = passivity.enforce_passivity(bad)
+    after = passivity.check_passivity(fixed)
     assert after.passive and fixed.passivity_enforced
     np.testing.assert_array_equal(fixed.eigenvalues, bad.eigenvalues)  # poles kept
     # the repair is a small change: the coupling moves towards the (passive) data by part
@@ -262,54 +269,78 @@ def test_non_passive_fit_is_detected_and_repaired():
     assert all(x.error < bump_rel for x in fixed.entries if x.i == x.j)
 
 
-# -- the Drake system ----------------------------------------------------------------------
+# -- the effect ----------------------------------------------------------------------------
 
 
-class PrescribedBody(LeafSystem):
-    """The plant's `body_poses` and `body_spatial_velocities` lists for a body in a
-    prescribed motion (no integration): R_WB(t) = R0 exp(θ(t) ê), θ̇ = a cos Ωt, so
-    ω_B = a cos(Ωt) ê exactly, and v_Bcm_B = Re[v̂ e^{iΩt}] in body axes. Bo stays at the
-    origin (the radiation force does not depend on position)."""
+class PrescribedMotion:
+    """A body in a prescribed motion (no dynamics): R_WB(t) = R0 exp(θ(t) ê),
+    θ̇ = a cos Ωt, so ω_B = a cos(Ωt) ê exactly, and v_Bcm_B = Re[v̂ e^{iΩt}] in body axes.
+    Bo stays at the origin (the radiation force does not depend on position)."""
 
-    def __init__(self, plant, body, p_BoBcm_B, R0, axis, a, v_hat, Omega):
-        super().__init__()
-        self.plant, self.body, self.ctx = plant, body, plant.CreateDefaultContext()
+    def __init__(self, p_BoBcm_B, R0, axis, a, v_hat, Omega):
         self.p, self.R0, self.e = np.asarray(p_BoBcm_B), R0, np.asarray(axis)
         self.a, self.v_hat, self.Omega = a, np.asarray(v_hat), Omega
-        self.DeclareAbstractOutputPort("body_poses",
-                                       lambda: AbstractValue.Make([RigidTransform()]),
-                                       self._poses, prerequisites_of_calc={self.time_ticket()})
-        self.DeclareAbstractOutputPort("body_spatial_velocities",
-                                       lambda: AbstractValue.Make([SpatialVelocity()]),
-                                       self._vels, prerequisites_of_calc={self.time_ticket()})
 
     def V_B(self, t):
         return np.concatenate([self.a * np.cos(self.Omega * t) * self.e,
                                np.real(self.v_hat * np.exp(1j * self.Omega * t))])
 
     def R(self, t):
-        theta = self.a / self.Omega * np.sin(self.Omega * t)
         from pydrake.common.eigen_geometry import AngleAxis
+
+        theta = self.a / self.Omega * np.sin(self.Omega * t)
         return self.R0.multiply(RotationMatrix(AngleAxis(theta, self.e)))
 
-    def _set(self, t):
-        if t == getattr(self, "_t", None):  # both ports read the same instant
-            return
-        self._t = t
+    def world(self, t):
+        """(R_WB (3, 3), ω_WB (3,), v_WBo (3,)) in W, as the plant gives them."""
         R = self.R(t)
         V = self.V_B(t)
         w_W = R.multiply(V[:3])
         v_Bo = R.multiply(V[3:]) - cross3(w_W, R.multiply(self.p))
-        self.plant.SetFreeBodyPose(self.ctx, self.body, RigidTransform(R, np.zeros(3)))
-        self.plant.SetFreeBodySpatialVelocity(self.ctx, self.body, SpatialVelocity(w_W, v_Bo))
+        return np.ascontiguousarray(R.matrix()), w_W, v_Bo
 
-    def _poses(self, context, value):
-        self._set(context.get_time())
-        value.set_value(self.plant.get_body_poses_output_port().Eval(self.ctx))
 
-    def _vels(self, context, value):
-        self._set(context.get_time())
-        value.set_value(self.plant.get_body_spatial_velocities_output_port().Eval(self.ctx))
+def integrate_memory(sys, motion, area, t_end, h=0.02):
+    """(t, x) of the effect's states from rest on the grid 0, h, …, t_end: ẋ =
+    `Radiation.state_derivative` for the prescribed motion and the wetted area S(t) (its
+    `gains`), integrated by scipy (DOP853, rtol 1e-10)."""
+    def xdot(t, x):
+        R, w, v = motion.world(t)
+        g_in, _ = sys.gains([area(t)])
+        return sys.state_derivative(x, R[None], w[None], v[None], g_in)
+
+    t = np.linspace(0.0, t_end, int(round(t_end / h)) + 1)
+    sol = solve_ivp(xdot, (0.0, t_end), np.zeros(sys.num_states), method="DOP853", t_eval=t,
+                    rtol=1e-10, atol=1e-14)
+    assert sol.success, sol.message
+    return sol.t, sol.y.T
+
+
+def radiation_force(sys, x, area):
+    """(n, 6) F_B = [m_Bcm_B; f_B] of the one hull at each state x[k] and area area[k]."""
+    return np.array([sys.body_force(xk, sys.gains([ak])[1])[0] for xk, ak in zip(x, area,
+                                                                                  strict=True)])
+
+
+class WettedAreas(Effect):
+    """Stands in for the `WettedSurface` effect in a host: its result's `wetted_area`."""
+
+    NAME = "wetted_surface"
+
+    def __init__(self, areas):
+        self.areas = np.asarray(areas, float)
+
+    def calc(self, ev):
+        return types.SimpleNamespace(wetted_area=self.areas)
+
+
+def hosted(plant, effects):
+    """(builder, host): ``plant`` (added first: its states come first in the Diagram),
+    still water, and the force host of ``effects``."""
+    builder = DiagramBuilder()
+    builder.AddSystem(plant)
+    waves = builder.AddSystem(Waves(WaveField.still()))
+    return builder, HullForces.AddToBuilder(builder, plant, effects, waves)
 
 
 def free_body_plant():
@@ -327,39 +358,26 @@ def test_steady_state_force_and_dissipation(box, box_fit):
     # Ω = 1.7 rad/s (a stored frequency, heave damping at its peak), a body rotating about
     # a tilted body axis and translating in all three body directions with phases, wetted
     # at 70 % of S0 (split scaling: the force is 0.7 of the full one). From rest, 60 s:
-    # the slowest fitted pole decays as e^{-0.167 t} (5e-5 left). Fixed-step RK3, h = 0.02 s:
-    # global error ~ (h |p|)³/24 = 3e-5 for the fastest pole |p| ≈ 4.6 rad/s.
+    # the slowest fitted pole decays as e^{-0.167 t} (5e-5 left). The effect's state
+    # derivative integrated by scipy's DOP853 (rtol 1e-10), sampled every 0.02 s.
     k = int(np.argmin(np.abs(box["omega"] - 1.7)))
     Omega = float(box["omega"][k])
     plant, body = free_body_plant()
     hull = rad.RadiationHull("box", int(body.index()), P_CM, S0, 0, box_fit)
-    builder = DiagramBuilder()
+    sys = rad.Radiation([hull], 1)
     R0 = RotationMatrix(RollPitchYaw(0.1, 0.3, -0.4))
     axis = np.array([0.3, 1.0, 0.2]) / np.linalg.norm([0.3, 1.0, 0.2])
     v_hat = np.array([0.3, 0.1j, 0.5 + 0.2j])
-    src = builder.AddSystem(PrescribedBody(plant, body, P_CM, R0, axis, 0.05, v_hat, Omega))
-    area = builder.AddSystem(ConstantVectorSource([0.7 * S0]))
-    sys = builder.AddSystem(rad.Radiation([hull], 1))
-    builder.Connect(src.GetOutputPort("body_poses"), sys.GetInputPort("body_poses"))
-    builder.Connect(src.GetOutputPort("body_spatial_velocities"),
-                    sys.GetInputPort("body_spatial_velocities"))
-    builder.Connect(area.get_output_port(), sys.GetInputPort("wetted_area"))
-    log = LogVectorOutput(sys.GetOutputPort("radiation_force"), builder, 0.02)
-    diagram = builder.Build()
-    sim = Simulator(diagram)
-    integrator = sim.get_mutable_integrator()
-    integrator.set_fixed_step_mode(True)
-    integrator.set_maximum_step_size(0.02)
-    sim.AdvanceTo(60.0)
-    data = log.FindLog(sim.get_context())
-    t, F = data.sample_times(), data.data().T
+    motion = PrescribedMotion(P_CM, R0, axis, 0.05, v_hat, Omega)
+    t, x = integrate_memory(sys, motion, lambda t: 0.7 * S0, 60.0)
+    F = radiation_force(sys, x, np.full(t.size, 0.7 * S0))
     T = 2 * np.pi / Omega
     last = t >= t[-1] - T - 1e-9
     V_hat = np.concatenate([0.05 * axis, v_hat])
     Kfit = box_fit.frequency_response(np.array([Omega]))[0]
     expect = -0.7 * np.real(np.outer(np.exp(1j * Omega * t[last]), Kfit @ V_hat))
     # the fit's steady state, to integration and transient error
-    assert np.max(np.abs(F[last] - expect)) < 1e-4 * np.max(np.abs(expect))  # 6e-7 seen
+    assert np.max(np.abs(F[last] - expect)) < 1e-4 * np.max(np.abs(expect))  # 1.3e-7 seen
     # Capytaine's: damping B(Ω) v and the added-mass correction iΩ (A(Ω) − A∞) v, to the
     # fit's accuracy at this frequency (its L2 errors are ≤ 4 %; measured here 1.4 %)
     Kcap = box["B"][k] + 1j * Omega * (box["A"][k] - box["A_inf"])
@@ -370,7 +388,7 @@ def test_steady_state_force_and_dissipation(box, box_fit):
     # which in steady state is c0 + c1 cos 2Ωt + c2 sin 2Ωt exactly: c0 by least squares
     # over the last two periods; expected (T/2) s Re(V̂ᴴ K̂ V̂) > 0
     two = t >= t[-1] - 2 * T
-    V2 = np.array([src.V_B(tk) for tk in t[two]])
+    V2 = np.array([motion.V_B(tk) for tk in t[two]])
     P = -np.sum(F[two] * V2, axis=1)
     basis = np.stack([np.ones(P.size), np.cos(2 * Omega * t[two]), np.sin(2 * Omega * t[two])],
                      axis=1)
@@ -382,58 +400,53 @@ def test_steady_state_force_and_dissipation(box, box_fit):
     assert E > 0.0
     assert abs(E - E_fit) < 1e-4 * E_fit
     assert abs(E_fit - E_cap) < 0.05 * E_cap  # 0.15 % measured
-    # the plant's ports: wrenches = F_B turned to W, moment shifted from Bcm to Bo
-    ctx = sys.GetMyContextFromRoot(sim.get_context())
-    R = src.R(sim.get_context().get_time())
-    F_B = sys.GetOutputPort("radiation_force").Eval(ctx)
-    F_W = SpatialForce(R.multiply(F_B[:3]), R.multiply(F_B[3:]))
-    expect_Bo = F_W.Shift(-R.multiply(P_CM)).get_coeffs()
-    np.testing.assert_allclose(sys.GetOutputPort("wrenches").Eval(ctx), expect_Bo,
-                               rtol=1e-12, atol=1e-9 * np.abs(expect_Bo).max())
-    (F_list,) = sys.GetOutputPort("spatial_force").Eval(ctx)
+    # the wrenches: F_B turned to W, moment shifted from Bcm to Bo; the same from the
+    # host's ports (its `radiation.*` outputs and the plant's `spatial_force` list) for
+    # the body at the final pose and velocity with the final memory state
+    R, w, v = motion.world(t[-1])
+    Rm = motion.R(t[-1])
+    F_W = SpatialForce(Rm.multiply(F[-1, :3]), Rm.multiply(F[-1, 3:]))
+    expect_Bo = F_W.Shift(-Rm.multiply(P_CM)).get_coeffs()
+    tol = dict(rtol=1e-12, atol=1e-9 * np.abs(expect_Bo).max())
+    np.testing.assert_allclose(sys.wrenches_of(x[-1], R[None], sys.gains([0.7 * S0])[1])[0],
+                               expect_Bo, **tol)
+    builder, host = hosted(plant, [WettedAreas([0.7 * S0]), sys])
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    pctx = plant.GetMyMutableContextFromRoot(ctx)
+    plant.SetFreeBodyPose(pctx, body, RigidTransform(Rm, np.zeros(3)))
+    plant.SetFreeBodySpatialVelocity(pctx, body, SpatialVelocity(w, v))
+    hctx = host.GetMyMutableContextFromRoot(ctx)
+    hctx.SetContinuousState(x[-1])
+    np.testing.assert_allclose(host.GetOutputPort("radiation.radiation_force").Eval(hctx),
+                               F[-1], rtol=1e-12, atol=1e-12 * np.abs(F[-1]).max())
+    np.testing.assert_allclose(host.GetOutputPort("radiation.wrenches").Eval(hctx),
+                               expect_Bo, **tol)
+    (F_list,) = host.GetOutputPort("spatial_force").Eval(hctx)
     assert int(F_list.body_index) == int(body.index())
-    np.testing.assert_allclose(F_list.F_Bq_W.get_coeffs(), expect_Bo, rtol=1e-12,
-                               atol=1e-9 * np.abs(expect_Bo).max())
+    np.testing.assert_allclose(F_list.F_Bq_W.get_coeffs(), expect_Bo, **tol)
 
 
-class VaryingArea(LeafSystem):
+def varying_area(t):
     """Wetted area S(t) = S0 (0.5 + 0.5 sin 2.3t)², wetting and drying fully every 2.7 s."""
-
-    def __init__(self):
-        super().__init__()
-        self.DeclareVectorOutputPort(
-            "wetted_area", BasicVector(1),
-            lambda c, o: o.SetFromVector([S0 * (0.5 + 0.5 * np.sin(2.3 * c.get_time())) ** 2]),
-            prerequisites_of_calc={self.time_ticket()})
+    return S0 * (0.5 + 0.5 * np.sin(2.3 * t)) ** 2
 
 
 def test_split_scaling_stays_passive_while_wetting_varies(box_fit):
     # With s(t) = S/S0 varying between 0 and 1 at a frequency unrelated to the motion's,
     # the work done on the water from rest, W(t) = −∫₀ᵗ F·V dt, must stay ≥ 0 at every t
-    # (module docstring: ∫ y·(√s V) ≥ 0, the fit's passivity). Checked every 0.02 s over
+    # (docs/radiation.md: ∫ y·(√s V) ≥ 0, the fit's passivity). Checked every 0.02 s over
     # 20 s by the trapezoid rule on P = −F·V (its error ~ 1e-4 of the peak work rate, far
     # below the margins seen; the minimum of W over t > 0.5 s is asserted well above it).
     plant, body = free_body_plant()
     hull = rad.RadiationHull("box", int(body.index()), P_CM, S0, 0, box_fit)
-    builder = DiagramBuilder()
+    sys = rad.Radiation([hull], 1)
     axis = np.array([0.0, 1.0, 0.0])
-    src = builder.AddSystem(PrescribedBody(plant, body, P_CM, RotationMatrix(), axis, 0.05,
-                                           np.array([0.4, 0.0, 0.6j]), 1.7))
-    area = builder.AddSystem(VaryingArea())
-    sys = builder.AddSystem(rad.Radiation([hull], 1))
-    builder.Connect(src.GetOutputPort("body_poses"), sys.GetInputPort("body_poses"))
-    builder.Connect(src.GetOutputPort("body_spatial_velocities"),
-                    sys.GetInputPort("body_spatial_velocities"))
-    builder.Connect(area.get_output_port(), sys.GetInputPort("wetted_area"))
-    log = LogVectorOutput(sys.GetOutputPort("radiation_force"), builder, 0.02)
-    sim = Simulator(builder.Build())
-    integrator = sim.get_mutable_integrator()
-    integrator.set_fixed_step_mode(True)
-    integrator.set_maximum_step_size(0.02)
-    sim.AdvanceTo(20.0)
-    data = log.FindLog(sim.get_context())
-    t, F = data.sample_times(), data.data().T
-    P = -np.sum(F * np.array([src.V_B(tk) for tk in t]), axis=1)
+    motion = PrescribedMotion(P_CM, RotationMatrix(), axis, 0.05, np.array([0.4, 0.0, 0.6j]),
+                              1.7)
+    t, x = integrate_memory(sys, motion, varying_area, 20.0)
+    F = radiation_force(sys, x, varying_area(t))
+    P = -np.sum(F * np.array([motion.V_B(tk) for tk in t]), axis=1)
     W = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * np.diff(t))])
     assert W[-1] > 0.0
     assert W.min() > -1e-4 * np.abs(P).max() * t[-1]
@@ -446,20 +459,15 @@ def test_dry_hull_keeps_no_memory_with_split_scaling(box_fit):
     # motion: its memory would act as soon as the hull touches the water.
     plant, body = free_body_plant()
     hull = rad.RadiationHull("box", int(body.index()), P_CM, S0, 0, box_fit)
-    pctx = plant.CreateDefaultContext()
-    plant.SetFreeBodySpatialVelocity(pctx, body,
-                                     SpatialVelocity([0.1, -0.2, 0.3], [1.0, 0.5, -2.0]))
-    poses = plant.get_body_poses_output_port().Eval(pctx)
-    vels = plant.get_body_spatial_velocities_output_port().Eval(pctx)
+    R = np.eye(3)[None]  # the plant's default pose, with this spatial velocity
+    w, v = np.array([[0.1, -0.2, 0.3]]), np.array([[1.0, 0.5, -2.0]])
     out = {}
     for wetting in ("split", "output"):
         sys = rad.Radiation([hull], 1, wetting=wetting)
-        ctx = sys.CreateDefaultContext()
-        sys.GetInputPort("body_poses").FixValue(ctx, poses)
-        sys.GetInputPort("body_spatial_velocities").FixValue(ctx, vels)
-        sys.GetInputPort("wetted_area").FixValue(ctx, [0.0])
-        xdot = sys.EvalTimeDerivatives(ctx).CopyToVector()
-        assert not np.any(sys.GetOutputPort("wrenches").Eval(ctx))
+        x = np.zeros(sys.num_states)  # the default state
+        g_in, g_out = sys.gains([0.0])
+        xdot = sys.state_derivative(x, R, w, v, g_in)
+        assert not np.any(sys.wrenches_of(x, R, g_out))
         out[wetting] = np.abs(xdot).max()
     assert out["split"] == 0.0 and out["output"] > 0.1 * rad.STATE_SCALE  # scaled states
     with pytest.raises(DrakeLaunchError, match="wetting"):
@@ -494,29 +502,17 @@ def test_compact_kernels_match_dense_realisation(box_fit):
         np.testing.assert_allclose(W[k], ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
 
 
-class AreaSource(LeafSystem):
-    """Stands in for `WettedSurface` in AddToBuilder: a `wetted_area` port and `bodies`."""
-
-    def __init__(self, areas):
-        super().__init__()
-        self.bodies = [None] * len(areas)
-        self.DeclareVectorOutputPort("wetted_area", BasicVector(len(areas)),
-                                     lambda c, o: o.SetFromVector(areas))
-
-
 def test_linearisation_sees_the_radiation_states(box_fit):
-    # A free body (no gravity, no other force) with its radiation force fed back, wired by
-    # AddToBuilder, linearised by the package's central differences at rest: the radiation
-    # block of the Jacobian is A_r and its input block B_r (the body at the identity pose,
-    # so V_B = [ω; v_Bcm]); and all modes are stable or neutral (passive memory on a free
-    # mass dissipates: no eigenvalue with a positive real part beyond rounding).
+    # A free body (no gravity, no other force) with its radiation force fed back, hosted
+    # by `HullForces`, linearised by the package's central differences at rest: the
+    # radiation block of the Jacobian is A_r and its input block B_r (the body at the
+    # identity pose, so V_B = [ω; v_Bcm]); and all modes are stable or neutral (passive
+    # memory on a free mass dissipates: no eigenvalue with a positive real part beyond
+    # rounding).
     plant, body = free_body_plant()
-    builder = DiagramBuilder()
-    builder.AddSystem(plant)
-    area = builder.AddSystem(AreaSource([S0]))
     hull = rad.RadiationHull("box", int(body.index()), np.zeros(3), S0, 0, box_fit)
-    sys = rad.Radiation.AddToBuilder(builder, plant, rad.RadiationSpec((hull,)), area)
-    builder.Connect(sys.GetOutputPort("spatial_force"),
+    builder, host = hosted(plant, [WettedAreas([S0]), rad.Radiation([hull], 1)])
+    builder.Connect(host.get_spatial_force_output_port(),
                     plant.get_applied_spatial_force_input_port())
     diagram = builder.Build()
     ctx = diagram.CreateDefaultContext()
@@ -535,31 +531,27 @@ def test_linearisation_sees_the_radiation_states(box_fit):
     assert eig.real.max() < 1e-6
 
 
-def test_system_cost_per_evaluation(box_fit):
-    # Not a speed gate: prints the cost of one derivative and one output evaluation for
-    # the report; asserts only that they are finite and below a loose 5 ms.
+def test_effect_cost_per_evaluation(box_fit):
+    # Not a speed gate: prints the cost of one derivative and one wrench evaluation of the
+    # effect (what the host calls: calc, then derivatives or wrenches, on an evaluation)
+    # for the report; asserts only that they are finite and below a loose 5 ms.
     import time
+
     plant, body = free_body_plant()
     hull = rad.RadiationHull("box", int(body.index()), P_CM, S0, 0, box_fit)
     sys = rad.Radiation([hull, dataclasses_replace(hull, body_index=0)], 1)
-    pctx = plant.CreateDefaultContext()
-    ctx = sys.CreateDefaultContext()
-    sys.GetInputPort("body_poses").FixValue(ctx, plant.get_body_poses_output_port().Eval(pctx))
-    sys.GetInputPort("body_spatial_velocities").FixValue(
-        ctx, plant.get_body_spatial_velocities_output_port().Eval(pctx))
-    sys.GetInputPort("wetted_area").FixValue(ctx, [S0])
-    deriv = sys.AllocateTimeDerivatives()
-    xs = np.random.default_rng(0).normal(size=(n := 2000, sys.n_states))
+    ev = Evaluation.of_arrays(np.stack([np.eye(3)] * 2), np.zeros((2, 3)))
+    ev.results["wetted_surface"] = types.SimpleNamespace(wetted_area=np.array([S0]))
+    xs = np.random.default_rng(0).normal(size=(n := 2000, sys.num_states))
     t0 = time.perf_counter()
     for x in xs:
-        ctx.SetContinuousState(x)  # a new state each time: nothing cached
-        sys.CalcTimeDerivatives(ctx, deriv)
+        ev.states = {sys.NAME: x}  # a new state each time
+        sys.derivatives(ev, sys.calc(ev))
     t_deriv = (time.perf_counter() - t0) / n
-    port = sys.GetOutputPort("wrenches")
     t0 = time.perf_counter()
     for x in xs:
-        ctx.SetContinuousState(x)
-        port.Eval(ctx)
+        ev.states = {sys.NAME: x}
+        sys.wrenches(sys.calc(ev))
     t_out = (time.perf_counter() - t0) / n
     print(f"radiation, 2 hulls x {box_fit.n_states} states: derivative {t_deriv * 1e6:.1f} µs, "
           f"wrenches {t_out * 1e6:.1f} µs")
