@@ -19,14 +19,15 @@ diffraction in waves).
   solve (and the prescribed ship held on its path);
 - `slamming.py`: `Slamming`, the force of the growth of the added mass (eqs. 14–19);
 - `linear_damping.py`: `LinearDamping` / `ShipDamping`;
-- `bem.py`: Capytaine solves at the hull's reference floating state (A(w), B(w), A_inf,
-  diffraction), stored as Capytaine's NetCDF in a cache keyed by hull, draught, density and
-  mesh (the default hulls' files ship in `models/bem/`; `drake-launch bem` computes a
-  user's);
-- `bem_model.py`: which hulls use which model, their coefficients (port-starboard
-  symmetrised) and the A_inf the added-mass solve uses;
-- `radiation.py`: `Radiation`, the Cummins memory force as a passive state-space fit
-  (vector fitting of K(w) = B(w) + i w (A(w) - A_inf)), wetted with the hull;
+- `assembly.py`: `HullModels`, which hulls use which model in a build, with their BEM
+  coefficients (port-starboard symmetrised), added mass and radiation fits;
+- `bem/`: the BEM coefficients and the radiation memory: the request and mesh, the
+  Capytaine solve at the hull's reference floating state (A(w), B(w), A_inf,
+  diffraction), the NetCDF store and cache keyed by hull, draught, density and mesh (the
+  default hulls' files ship in `models/bem/`; `drake-launch bem` computes a user's), the
+  coefficients in the project's convention, and the passive state-space fit of the
+  memory (vector fitting of K(w) = B(w) + i w (A(w) - A_inf));
+- `radiation.py`: `Radiation`, the Cummins memory force of that fit, wetted with the hull;
 - `diffraction.py`: `Diffraction`, the BEM diffraction force of each component in waves.
 
 The panel clipping and integration kernels themselves are geometry
