@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_launch.hydro.bem.request import KEY_ATTR, NAVAL_DOFS, NAVAL_TO_DRAKE, BemRequest
+from drake_launch.hydro.bem.request import KEY_ATTR, NAVAL_DOFS, BemRequest
 from drake_launch.hydro.bem.store import BemCacheError, bem_dataset, merge_complex
-from drake_launch.hydro.reference import still_water_wrench
+from drake_launch.hydro.reference import NAVAL_TO_DRAKE, still_water_wrench
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

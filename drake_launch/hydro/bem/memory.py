@@ -381,7 +381,7 @@ class RadiationFitWarning(UserWarning):
 
 
 def cached_fit(coeffs, tol: float = 0.05, max_order: int = 16) -> RadiationFit:
-    """`fit_radiation` of a hull's `bem.BemCoefficients`, kept in the cache folder
+    """`fit_radiation` of a hull's `coefficients.BemCoefficients`, kept in the cache folder
     (`drake_launch.cache`, folder `radiation`) under the coefficients' key and the fit's
     parameters: a fit takes seconds, a launch needs it at every build.
 

@@ -23,10 +23,8 @@ from drake_launch.errors import DrakeLaunchError
 from drake_launch.geometry.hull import HullMesh
 from drake_launch.hydro.reference import hull_reference, reference_poses
 
-#: Capytaine's rigid-body dof names, naval order.
+#: Capytaine's rigid-body dof names, naval order (drake[i] = naval[NAVAL_TO_DRAKE[i]]).
 NAVAL_DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-#: drake[i] = naval[NAVAL_TO_DRAKE[i]] (the same permutation as hydro.reference).
-NAVAL_TO_DRAKE = np.array([3, 4, 5, 0, 1, 2])
 #: Index of each dof in Drake's spatial order.
 ROLL, PITCH, YAW, SURGE, SWAY, HEAVE = range(6)
 
