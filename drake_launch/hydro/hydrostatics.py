@@ -11,12 +11,11 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-
-from drake_launch.forces.effect import Effect
-from drake_launch.forces.records import module_force_record
 from numba import njit
 
+from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import cross, vec
+from drake_launch.forces.records import module_force_record
 from drake_launch.geometry.panels import pressure_wrenches
 from drake_launch.hydro.wetted import WettedState
 from drake_launch.waves.field import WaveSnapshot

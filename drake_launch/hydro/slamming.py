@@ -53,8 +53,7 @@ from drake_launch.geometry.panels import (
     PanelSet,
     wetted_area_rates_sparse,
 )
-from drake_launch.hydro.bodies import hydro_bodies
-from drake_launch.hydro.reference import scenario_added_mass_hulls
+from drake_launch.hydro.assembly import HullModels
 
 STEP = 1e-4
 
@@ -202,7 +201,7 @@ class Slamming(Effect):
         """Present with `effects.slamming` where there are wetted panels."""
         if not (s.effects.slamming and (s.effects.hydrostatics or s.effects.drag)):
             return None
-        return SlammingSpec(tuple(scenario_added_mass_hulls(s, model, hydro_bodies(s, model))))
+        return SlammingSpec(HullModels.of(model).added_mass_hulls)
 
     @classmethod
     def build(cls, spec: SlammingSpec, model, wetted_surface) -> Slamming:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+
 from drake_launch.forces.effect import Effect
 from drake_launch.forces.records import Column, Record, SummaryInput, first_time
 from drake_launch.geometry.panels import (
