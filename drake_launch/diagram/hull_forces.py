@@ -30,9 +30,9 @@ class Evaluation:
 
     Attributes:
         t: time [s]; x: the plant's [q; v]; v: its generalized velocities.
-        X_WB (nb, 3, 4): [R_WB | p_WBo] of every body (world: identity, zero), with the
-            views R_WB (nb, 3, 3) and p_WBo (nb, 3).
-        V_WB (nb, 6): [ω_WB; v_WBo] of every body at its origin, with the views w_WB,
+        X_WB (nb, 3, 4): [R_WB | p_WBo] of every body (world: identity, zero), and the
+            same as R_WB (nb, 3, 3) and p_WBo (nb, 3).
+        V_WB (nb, 6): [ω_WB; v_WBo] of every body at its origin, and the same as w_WB,
             v_WBo (nb, 3).
         waves: the `WaveSnapshot` at t.
         states: effect name → its own continuous states (a view).
@@ -45,9 +45,12 @@ class Evaluation:
                  "states", "results", "plant_context", "_gathered")
 
     def _set_kinematics(self, X_WB, V_WB):
+        """Take [R | p] (nb, 3, 4) and [ω; v] (nb, 6) of every body."""
         self.X_WB, self.V_WB = X_WB, V_WB
-        self.R_WB, self.p_WBo = X_WB[:, :, :3], X_WB[:, :, 3]
-        self.w_WB, self.v_WBo = V_WB[:, :3], V_WB[:, 3:]
+        self.R_WB = np.ascontiguousarray(X_WB[:, :, :3])
+        self.p_WBo = np.ascontiguousarray(X_WB[:, :, 3])
+        self.w_WB = np.ascontiguousarray(V_WB[:, :3])
+        self.v_WBo = np.ascontiguousarray(V_WB[:, 3:])
         self._gathered = {}
 
     @classmethod
@@ -81,9 +84,8 @@ class Evaluation:
         key = ("pose", id(body_indices))
         got = self._gathered.get(key)
         if got is None:
-            X = self.X_WB[body_indices]
-            got = self._gathered[key] = (np.ascontiguousarray(X[:, :, :3]),
-                                         np.ascontiguousarray(X[:, :, 3]))
+            got = self._gathered[key] = (self.R_WB.take(body_indices, axis=0),
+                                         self.p_WBo.take(body_indices, axis=0))
         return got
 
     def velocity(self, body_indices):
@@ -92,9 +94,8 @@ class Evaluation:
         key = ("velocity", id(body_indices))
         got = self._gathered.get(key)
         if got is None:
-            V = self.V_WB[body_indices]
-            got = self._gathered[key] = (np.ascontiguousarray(V[:, :3]),
-                                         np.ascontiguousarray(V[:, 3:]))
+            got = self._gathered[key] = (self.w_WB.take(body_indices, axis=0),
+                                         self.v_WBo.take(body_indices, axis=0))
         return got
 
 
@@ -152,6 +153,8 @@ class HullForces(LeafSystem):
         for i in range(nb_all):
             X = plant.EvalBodyPoseInWorld(self._ctx, plant.get_body(BodyIndex(i)))
             self._X0[i] = X.GetAsMatrix34()
+        self._R0 = np.ascontiguousarray(self._X0[:, :, :3])
+        self._p0 = np.ascontiguousarray(self._X0[:, :, 3])
         # Wrench rows: each force effect's, then each user system's, in that order.
         rows, self._spans = [], []
         for e in self.effects:
@@ -277,10 +280,15 @@ class HullForces(LeafSystem):
         ev.x = x
         ev.v = x[self._nq:]
         X, V = self._X0.copy(), np.zeros((self._nb_all, 6))
+        R, p = self._R0.copy(), self._p0.copy()
+        w, v = np.zeros((self._nb_all, 3)), np.zeros((self._nb_all, 3))
         for i, body in self._moving:
-            X[i] = plant.EvalBodyPoseInWorld(ctx, body).GetAsMatrix34()
-            V[i] = plant.EvalBodySpatialVelocityInWorld(ctx, body).get_coeffs()
-        ev._set_kinematics(X, V)
+            M = X[i] = plant.EvalBodyPoseInWorld(ctx, body).GetAsMatrix34()
+            R[i], p[i] = M[:, :3], M[:, 3]
+            Vi = V[i] = plant.EvalBodySpatialVelocityInWorld(ctx, body).get_coeffs()
+            w[i], v[i] = Vi[:3], Vi[3:]
+        ev.X_WB, ev.V_WB, ev.R_WB, ev.p_WBo, ev.w_WB, ev.v_WBo = X, V, R, p, w, v
+        ev._gathered = {}
         ev.waves = self._waves.Eval(context)
         ev.states = {}
         if self.num_effect_states:

@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit
 
 from drake_launch.forces.effect import Effect
+from drake_launch.forces.kernels import cross3
 from drake_launch.forces.records import module_force_record
 from drake_launch.hydro.assembly import HullModels
 from drake_launch.waves.field import WaveField
@@ -200,7 +201,7 @@ class Diffraction(Effect):
         for k in range(len(self.hulls)):
             R = R_WB[k]
             m, f = R @ F_B[k, :3], R @ F_B[k, 3:]
-            W[k, :3] = m + np.cross(R @ self._p_cm[k], f)
+            W[k, :3] = m + cross3(R @ self._p_cm[k], f)  # the same products as np.cross
             W[k, 3:] = f
         return W
 
