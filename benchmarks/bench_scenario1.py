@@ -1,12 +1,23 @@
 """Speed of a launch run: wall time, simulated/wall ratio, derivative evaluations, and the
-cost per evaluation of each force system.
+cost per evaluation of each effect of the force host.
 
     python benchmarks/bench_scenario1.py [SCENARIO] [--set key=value ...] [--repeat N]
 
-Measured on this machine's one core; the issue's target for scenario 1 is a
-simulated/wall ratio of at least 20. The per-system figures are the time of one output
-evaluation with the system's inputs fixed at states recorded during the run (so the
-upstream systems are not counted), averaged over those states.
+Measured on this machine (the targets are in `run.py`'s table). The per-effect figures
+(`per_effect_cost`) are the host's own pass (`HullForces.calc_pass`) taken apart at plant
+states recorded during the run: for each state the host builds the `Evaluation`
+(`HullForces.evaluation`, timed as "(host) evaluation"), then every effect's ``calc``
+(and its ``wrenches``) is called in the host's order on it, with the earlier effects'
+results in ``ev.results`` as in a real pass, and timed by itself; then the rows are
+summed ("(host) rows and sum"), the inertia solve is timed ("added_mass"), and the
+derivatives of an effect's own states ("radiation derivatives": the memory's state
+equation, which the host's `DoCalcTimeDerivatives` takes from the same pass). A pose or
+velocity gather that several effects share (`Evaluation.pose`) is counted in the first
+effect that asks, as in the real pass. An effect's own states (the memory) are at their
+initial values: the recorder keeps the plant's. No cache, no Diagram, no port: only the
+host's and the effects' own work (their total is about one host pass and its
+derivatives; the Diagram around it adds Drake's part, `floor.py`). The pass taken apart
+is checked against `HullForces.calc_pass` (the same sums and τ, bit for bit).
 """
 
 from __future__ import annotations
@@ -16,7 +27,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.scenario.load import load_scenario
@@ -26,58 +36,81 @@ HERE = Path(__file__).resolve().parent
 DEFAULT = HERE.parent / "scenarios" / "scenario1_still_water.yaml"
 
 
-def per_system_cost(ld, states, repeat=50):
-    """µs per output calculation of each force system, inputs fixed from the Diagram.
+def per_effect_cost(ld, states, times=None, repeat: int = 5) -> dict:
+    """µs per call of each effect of ``ld``'s force host at plant states ``states`` (at
+    times ``times``; 0 when None), in the host's order: ``{"(host) evaluation": µs,
+    <effect name>: µs, ..., "(host) rows and sum": µs, "added_mass": µs}`` (module
+    docstring); the best of ``repeat`` passes over the states, each the mean over them."""
+    from drake_launch.forces.wrench_sum import sum_rows
 
-    Each force system's wrench calculation (and ``WettedSurface.CalcWettedSurface``) is
-    called directly on a context with fixed inputs, so only the system's own work is
-    timed: no cache, no upstream system.
-    """
-    ctx = ld.create_context()
-    pc = ld.plant_context(ctx)
-    out = {}
-    calcs = {}
-    for name, sys_ in ld.systems.items():
-        if hasattr(sys_, "_calc_cache"):  # the work sits in a cache shared by two ports
-            calcs[name] = (None, "_calc_cache")
-        elif hasattr(sys_, "_calc_solution"):  # the added-mass solve's cache entry
-            calcs[name] = (None, "_calc_solution")
-        elif hasattr(sys_, "calc_wrenches"):  # returns the wrench rows, no output
-            calcs[name] = ("", "calc_wrenches")
-        elif name == "wrench_sum":
-            calcs[name] = ("", "sum")
-        elif hasattr(sys_, "CalcGeneralizedForce"):
-            calcs[name] = ("generalized_force", "CalcGeneralizedForce")
-        elif hasattr(sys_, "CalcWettedSurface"):
-            calcs[name] = ("wetted_surface", "CalcWettedSurface")
-    for name, (port_name, method) in calcs.items():
-        sys_ = ld.systems[name]
-        if port_name is None:
-            value = AbstractValue.Make(())
-        elif port_name == "":
-            value = None
-        else:
-            value = sys_.GetOutputPort(port_name).Allocate()
-            if port_name == "generalized_force":  # a vector port's calc takes the vector
-                value = value.get_mutable_value()
-        calc = getattr(sys_, method)
-        contexts = []
-        for x in states:
-            ld.plant.SetPositionsAndVelocities(pc, x)
-            sc = sys_.GetMyContextFromRoot(ctx)
-            own = sys_.CreateDefaultContext()
-            for i in range(sys_.num_input_ports()):
-                sys_.get_input_port(i).FixValue(own, sys_.get_input_port(i).EvalAbstract(sc))
-            contexts.append(own)
-        t0 = time.perf_counter()
-        for _ in range(repeat):
-            for own in contexts:
-                if value is None:
-                    calc(own)
-                else:
-                    calc(own, value)
-        out[name] = (time.perf_counter() - t0) / (repeat * len(contexts)) * 1e6
-    return out
+    host = ld.forces
+    times = [0.0] * len(states) if times is None else list(times)
+    contexts = []
+    for t, x in zip(times, states, strict=True):
+        root = ld.create_context()
+        root.SetTime(t)
+        ld.plant.SetPositionsAndVelocities(ld.plant_context(root), x)
+        contexts.append(host.GetMyContextFromRoot(root))
+    host.calc_pass(contexts[0])  # every kernel loaded
+    clock = time.perf_counter
+    t0 = clock()
+    for _ in range(1000):
+        clock()
+    tick = (clock() - t0) / 1000  # one read of the clock: taken off each timed call
+    with_states = [e for e in host.effects if e.num_states]
+    names = (["(host) evaluation"] + [e.NAME for e in host.effects] + ["(host) rows and sum"]
+             + ([host.solve.NAME] if host.solve is not None else [])
+             + [f"{e.NAME} derivatives" for e in with_states])
+    best = dict.fromkeys(names, np.inf)
+
+    def one_pass(hc, spent):
+        """The host's `calc_pass`, step by step, each step's time added to ``spent``."""
+        t0 = clock()
+        ev = host.evaluation(hc)
+        spent["(host) evaluation"] += clock() - t0 - tick
+        parts = []
+        for e in host.effects:
+            with_rows = len(e.body_indices) > 0  # as the host: an effect with rows
+            t0 = clock()
+            result = e.calc(ev)
+            rows = e.wrenches(result) if with_rows else None
+            spent[e.NAME] += clock() - t0 - tick
+            ev.results[e.NAME] = result
+            if with_rows:
+                parts.append(rows)
+        t0 = clock()
+        for port, _, _ in host._extra:  # users' systems' rows, read from the Diagram
+            parts.append(port.Eval(hc).reshape(-1, 6))
+        rows = np.concatenate(parts) if parts else np.zeros((0, 6))
+        net = sum_rows(rows, host._slot, host._nb)
+        spent["(host) rows and sum"] += clock() - t0 - tick
+        solution = None
+        if host.solve is not None:
+            lists = host._lists.Eval(hc) if host._lists is not None else ()
+            t0 = clock()
+            solution = host.solve.solve(ev, net, lists)
+            spent[host.solve.NAME] += clock() - t0 - tick
+        for e in with_states:  # the host's DoCalcTimeDerivatives, from the same pass
+            t0 = clock()
+            e.derivatives(ev, ev.results[e.NAME])
+            spent[f"{e.NAME} derivatives"] += clock() - t0 - tick
+        return net, solution
+
+    # The pass taken apart is the host's own: the same sums and solution, bit for bit.
+    net, solution = one_pass(contexts[0], dict.fromkeys(names, 0.0))
+    ref = host.calc_pass(contexts[0])
+    same = np.array_equal(net, ref.net) and (solution is None or np.array_equal(
+        solution.tau, ref.solution.tau))
+    if not same:
+        raise RuntimeError("per_effect_cost: the pass taken apart differs from "
+                           "HullForces.calc_pass (the host changed: update one_pass)")
+    for _ in range(repeat):
+        spent = dict.fromkeys(names, 0.0)
+        for hc in contexts:
+            one_pass(hc, spent)
+        for k in names:
+            best[k] = min(best[k], spent[k] / len(contexts) * 1e6)
+    return best
 
 
 def main():
@@ -110,11 +143,15 @@ def main():
           "(the step ends recorded from them, + 1 for the last)")
     print(f"wall time / evaluation  {st['wall_time'] / evals * 1e6:10.1f} µs (everything)")
     print(f"output samples          {n_samples:10d}  (interpolated, no evaluations)")
+    # The recorder holds the last run's step ends (the best run's equal them: same steps).
     rec = ld.systems["recorder"]
-    states = [rec.x[i] for i in np.linspace(0, len(rec.x) - 1, 40).astype(int)]
-    print("cost of one calculation per system (inputs fixed, 40 states of the run):")
-    for name, us in per_system_cost(ld, states).items():
+    pick = np.linspace(0, len(rec.x) - 1, 40).astype(int)
+    cost = per_effect_cost(ld, [rec.x[i] for i in pick], [rec.t[i] for i in pick])
+    print(f"cost of one call per effect (the host's pass taken apart, {len(pick)} states of "
+          "the run, best of 5):")
+    for name, us in cost.items():
         print(f"  {name:26s} {us:8.1f} µs")
+    print(f"  {'total':26s} {sum(cost.values()):8.1f} µs")
 
 
 if __name__ == "__main__":

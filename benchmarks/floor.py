@@ -1,23 +1,30 @@
-"""The per-evaluation floor of a launch Diagram's wiring: what one evaluation would cost if
-every Python system of the package did no work at all.
+"""The Drake floor of a launch's evaluation: what one `EvalTimeDerivatives` costs with Drake's
+part alone, beside what the real launch Diagram costs at the same states.
 
-    python benchmarks/floor.py [SCENARIO] [--set key=value ...]
+    python benchmarks/floor.py [SCENARIO] [--set key=value ...] [--states 20] [--blocks 5]
+                               [--repeat 10]
 
-The floor Diagram has the real plant and SceneGraph (built by the same `build_plant`) and
-the same connections; each of the package's systems is replaced by a stand-in with the
-same ports and continuous-state size that reads each connected input once per evaluation
-(one cache entry, as a real system reads them) and writes, to every output, the value the
-real system gave at one recorded state. A stand-in with continuous states gives zero
-derivatives. The recorder's stand-in reads nothing (the real one reads at step ends only).
-What such a Diagram costs per `EvalTimeDerivatives` is Drake's Diagram, plant, cache and
-pybind port machinery for this wiring: no speed-up inside the systems goes below it.
+Three Diagrams, each evaluated at the same plant states recorded in a run of SCENARIO
+(and at their times), with the cache invalidated before every evaluation (the plant's
+state is set anew each time, as an integrator's stage sets it):
 
-Beside the floor, `KernelTimer` measures the time the real Diagram spends inside the
-package's compiled kernels (their calls from Python included): the floor plus that time is
-what one evaluation would cost with the same kernel calls and no Python glue at all between
-the systems. The real Diagram, the floor Diagram and the timed real Diagram are evaluated
-at the same recorded states, in alternating blocks (the machine's speed drifts), and the
-best block of each counts.
+- **real**: the launch Diagram (`make_launch_diagram`: the plant, the sea, the force host
+  `HullForces` with every effect and the inertia solve, the recorder). The host's own
+  continuous states (a radiation memory) stay at their initial values: the recorder keeps
+  the plant's states only.
+- **(a) plant alone**: `model.plant.build_plant` into a DiagramBuilder (the plant and its
+  SceneGraph), nothing on the plant's inputs: Drake's multibody dynamics for this model.
+- **(b) plant + one Python system**: (a) and ONE Python LeafSystem that reads the plant's
+  state vector port and writes a zero vector to its `applied_generalized_force` input (one
+  cached output, as the host's τ is): the least any Python force model costs in Drake,
+  the plant's dynamics and one pybind crossing each way. This is the project's floor: the
+  launch's targets are stated as the real evaluation's cost as a multiple of it.
+
+Beside them, `KernelTimer` measures the time the real Diagram spends inside the package's
+compiled (numba) kernels, their calls from Python included: (b) plus that time is what one
+evaluation would cost with the same kernel calls and no Python at all between them. The
+four (real, (a), (b), real with the timer installed) are run in alternating blocks (the
+machine's speed drifts) and the best block of each counts.
 """
 
 from __future__ import annotations
@@ -28,124 +35,85 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import (
-    BasicVector,
-    DiagramBuilder,
-    LeafSystem,
-    PortDataType,
-    ValueProducer,
-)
+from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 
 HERE = Path(__file__).resolve().parent
 DEFAULT = HERE.parent / "scenarios" / "scenario1_still_water.yaml"
 
 
-class StandIn(LeafSystem):
-    """A system's ports with none of its work: every output is the value ``real`` gave in
-    ``real_context``, after the connected inputs are read once (module docstring)."""
+class ZeroGeneralizedForce(LeafSystem):
+    """Reads the plant's state (a vector input) and writes zeros: the floor's one Python
+    system (module docstring). Its output is computed once per state, as the force host's
+    is (a cache on the state input)."""
 
-    def __init__(self, real, real_context, reads_inputs: bool = True):
+    def __init__(self, num_states: int, num_velocities: int):
         super().__init__()
-        self.set_name(real.get_name())
-        self.connected = []  # filled as the floor Diagram is wired
-        self.reads_inputs = reads_inputs
-        inputs = []
-        for i in range(real.num_input_ports()):
-            p = real.get_input_port(i)
-            if p.get_data_type() == PortDataType.kVectorValued:
-                inputs.append(self.DeclareVectorInputPort(p.get_name(), BasicVector(p.size())))
-            else:
-                inputs.append(self.DeclareAbstractInputPort(p.get_name(), p.Allocate()))
-        prereq = {self.input_port_ticket(p.get_index()) for p in inputs}
-        self._read = self.DeclareCacheEntry(
-            "read", ValueProducer(lambda: AbstractValue.Make(0), self._read_inputs),
-            prerequisites_of_calc=prereq or {self.nothing_ticket()})
-        ticket = {self._read.ticket()}
-        for i in range(real.num_output_ports()):
-            p = real.get_output_port(i)
-            value = p.Eval(real_context)
-            if p.get_data_type() == PortDataType.kVectorValued:
-                v = np.array(value, float)
-                self.DeclareVectorOutputPort(
-                    p.get_name(), BasicVector(p.size()),
-                    lambda c, o, v=v: (self._read.Eval(c), o.SetFromVector(v)),
-                    prerequisites_of_calc=ticket)
-            else:
-                model = p.Allocate()
-                self.DeclareAbstractOutputPort(
-                    p.get_name(), lambda model=model: model.Clone(),
-                    # set_value, as the real systems do (SetFrom would deep-copy)
-                    lambda c, o, value=value: (self._read.Eval(c), o.set_value(value)),
-                    prerequisites_of_calc=ticket)
-        if real.num_continuous_states():
-            self.DeclareContinuousState(real.num_continuous_states())
+        self.set_name("zero_generalized_force")
+        self._zero = np.zeros(num_velocities)
+        self._state = self.DeclareVectorInputPort("state", BasicVector(num_states))
+        self.DeclareVectorOutputPort(
+            "generalized_force", BasicVector(num_velocities), self._calc,
+            prerequisites_of_calc={self.input_port_ticket(self._state.get_index())})
 
-    def _read_inputs(self, context, value):
-        if self.reads_inputs:
-            for port in self.connected:
-                port.Eval(context)
+    def _calc(self, context, out):
+        self._state.Eval(context)
+        out.SetFromVector(self._zero)
 
 
-class StateStandIn(StandIn):
-    """A stand-in with continuous states: zero derivatives, after reading its inputs.
-    (Only a class that overrides the derivative is called for it, as with the real
-    systems, hence the subclass.)"""
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        self._read.Eval(context)
-        derivatives.get_mutable_vector().SetZero()
-
-
-def floor_diagram(ld, state):
-    """(floor Diagram, its plant) for launch Diagram ``ld``, the stand-ins' outputs taken
-    at plant state ``state``."""
+def plant_alone(scenario):
+    """(Diagram, plant) of floor (a): the launch plant and its SceneGraph, inputs free."""
     from drake_launch.model.plant import build_plant
 
-    real_ctx = ld.create_context()
-    ld.plant.SetPositionsAndVelocities(ld.plant_context(real_ctx), state)
-    ld.diagram.EvalTimeDerivatives(real_ctx)
     b = DiagramBuilder()
-    plant = build_plant(b, ld.scenario).plant
-    drake_own = {sys_.get_name() for sys_ in b.GetMutableSystems()}
-    new = {sys_.get_name(): sys_ for sys_ in b.GetMutableSystems()}
-    for sys_ in ld.diagram.GetSystems():
-        name = sys_.get_name()
-        if name in new:
-            continue
-        if type(sys_).__module__.startswith("pydrake"):
-            raise RuntimeError(f"no stand-in for Drake's own system {name!r}")
-        cls = StateStandIn if sys_.num_continuous_states() else StandIn
-        new[name] = b.AddSystem(cls(sys_, sys_.GetMyContextFromRoot(real_ctx),
-                                    reads_inputs=name != "recorder"))
-    for (dst, i), (src, o) in ld.diagram.connection_map().items():
-        if dst.get_name() in drake_own and src.get_name() in drake_own:
-            continue  # build_plant wired them
-        d, s = new[dst.get_name()], new[src.get_name()]
-        b.Connect(s.get_output_port(o), d.get_input_port(i))
-        if isinstance(d, StandIn):
-            d.connected.append(d.get_input_port(i))
+    plant = build_plant(b, scenario).plant
     return b.Build(), plant
 
 
-def topology_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict:
-    """µs per `EvalTimeDerivatives` at plant states ``states`` and their times ``times``:
-    of the launch Diagram ``ld`` (``real_us``), of its floor Diagram (``floor_us``), and
-    the part of the real one spent inside the package's compiled kernels (``kernel_us``,
-    `KernelTimer`; ``kernel_calls`` per evaluation). The three are measured in
-    alternating blocks (the machine's speed drifts), and the best block of each counts."""
-    floor, floor_plant = floor_diagram(ld, states[len(states) // 2])
-    cases = [(ld.diagram, ld.plant, ld.create_context()),
-             (floor, floor_plant, floor.CreateDefaultContext()),
-             (ld.diagram, ld.plant, ld.create_context())]
+def plant_and_one_system(scenario):
+    """(Diagram, plant) of floor (b): (a) with `ZeroGeneralizedForce` on the plant's
+    `applied_generalized_force`."""
+    from drake_launch.model.plant import build_plant
+
+    b = DiagramBuilder()
+    plant = build_plant(b, scenario).plant
+    zero = b.AddSystem(ZeroGeneralizedForce(plant.num_multibody_states(),
+                                            plant.num_velocities()))
+    b.Connect(plant.get_state_output_port(), zero.get_input_port(0))
+    b.Connect(zero.get_output_port(0), plant.get_applied_generalized_force_input_port())
+    return b.Build(), plant
+
+
+def recorded_states(ld, count: int = 20):
+    """(states, times): ``count`` plant states [q; v] of the last run of ``ld``, evenly
+    spread over its recorded step ends, and their times."""
+    rec = ld.systems["recorder"]
+    if not rec.x:
+        raise RuntimeError("recorded_states: the launch has not been run (nothing recorded)")
+    pick = np.unique(np.linspace(0, len(rec.x) - 1, count).astype(int))
+    return [np.array(rec.x[i]) for i in pick], [float(rec.t[i]) for i in pick]
+
+
+def drake_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict:
+    """µs per `EvalTimeDerivatives` at plant states ``states`` (times ``times``) of the
+    launch Diagram ``ld`` (``real_us``), of floor (a) (``plant_us``) and floor (b)
+    (``floor_us``), and the real evaluation's time inside the compiled kernels
+    (``kernel_us``; ``kernel_calls`` per evaluation), best block of ``blocks`` of
+    ``repeat`` passes over the states each (module docstring); ``real_per_floor`` =
+    real_us / floor_us."""
+    a, a_plant = plant_alone(ld.scenario)
+    b, b_plant = plant_and_one_system(ld.scenario)
+    cases = {"real": (ld.diagram, ld.plant, ld.create_context()),
+             "plant": (a, a_plant, a.CreateDefaultContext()),
+             "floor": (b, b_plant, b.CreateDefaultContext()),
+             "kernel": (ld.diagram, ld.plant, ld.create_context())}
     timer = KernelTimer()
-    best = [np.inf, np.inf, np.inf]
+    best = dict.fromkeys(cases, np.inf)
     calls = 0.0
     n = repeat * len(states)
     for _ in range(blocks):
-        for k, (diagram, plant, ctx) in enumerate(cases):
+        for key, (diagram, plant, ctx) in cases.items():
             pc = plant.GetMyMutableContextFromRoot(ctx)
-            if k == 2:
+            if key == "kernel":
                 timer.install()
             try:
                 t0 = time.perf_counter()
@@ -156,25 +124,27 @@ def topology_floor(ld, states, times, blocks: int = 5, repeat: int = 10) -> dict
                         diagram.EvalTimeDerivatives(ctx)
                 wall = time.perf_counter() - t0
             finally:
-                if k == 2:
+                if key == "kernel":
                     spent, count = timer.remove()
-            if k == 2:
-                if spent / n < best[2]:
-                    best[2], calls = spent / n, count / n
+            if key == "kernel":
+                if spent / n < best[key]:
+                    best[key], calls = spent / n, count / n
             else:
-                best[k] = min(best[k], wall / n)
-    return dict(real_us=best[0] * 1e6, floor_us=best[1] * 1e6, kernel_us=best[2] * 1e6,
-                kernel_calls=calls)
+                best[key] = min(best[key], wall / n)
+    out = {f"{k}_us": v * 1e6 for k, v in best.items()}
+    out.update(kernel_calls=calls, real_per_floor=best["real"] / best["floor"])
+    return out
 
 
 class KernelTimer:
     """Times every call of the package's compiled (numba) kernels from Python, their call
     overhead included, while installed: each numba dispatcher bound in a ``drake_launch``
-    module is replaced by a timing wrapper (kernels called from compiled code run
-    natively, so nothing is counted twice). The wrapper's own intrusion, measured on a
-    compiled function that does nothing, is subtracted per call. With the floor this is
-    what no rewriting of the Python glue between the systems goes below while it keeps
-    the same kernel calls (fusing calls would also save their dispatch)."""
+    module (the effects' modules, ``geometry``, ``waves``, ``forces.wrench_sum`` of the host,
+    ``hydro.added_mass`` of the solve, wherever the module sits) is replaced by a timing
+    wrapper; kernels called from compiled code run natively, so nothing is counted twice.
+    The wrapper's own intrusion, measured on a compiled function that does nothing, is
+    subtracted per call. Modules are found at `install`: build (and evaluate) the Diagram
+    first, so that every module it calls is imported."""
 
     def __init__(self):
         from numba import njit
@@ -251,22 +221,28 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenario", nargs="?", default=str(DEFAULT))
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--states", type=int, default=20, help="recorded states evaluated")
+    ap.add_argument("--blocks", type=int, default=5, help="alternating blocks; best counts")
+    ap.add_argument("--repeat", type=int, default=10, help="passes over the states per block")
     args = ap.parse_args(argv)
     ld = make_launch_diagram(load_scenario(args.scenario, args.set))
     r = run_launch(launch=ld)
-    rec = ld.systems["recorder"]
-    pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
-    states, times = [rec.x[i] for i in pick], [rec.t[i] for i in pick]
-    f = topology_floor(ld, states, times)
+    states, times = recorded_states(ld, args.states)
+    f = drake_floor(ld, states, times, blocks=args.blocks, repeat=args.repeat)
     st = r.stats
     n = st["num_derivative_evaluations"]
-    print(f"{Path(args.scenario).name}: {n} evaluations, "
-          f"x{st['simulated_time'] / st['wall_time']:.1f} in the run; one evaluation "
-          f"{f['real_us']:.0f} µs, its Diagram's floor {f['floor_us']:.0f} µs, the compiled "
-          f"kernels {f['kernel_us']:.0f} µs ({f['kernel_calls']:.0f} calls); at this evaluation "
-          f"count the floor alone allows at most "
-          f"x{st['simulated_time'] / (f['floor_us'] * 1e-6 * n):.0f}, the floor and the "
-          f"kernels x{st['simulated_time'] / ((f['floor_us'] + f['kernel_us']) * 1e-6 * n):.0f}")
+    print(f"{Path(args.scenario).name}: {len(states)} recorded states, best of "
+          f"{args.blocks} blocks of {args.repeat * len(states)} evaluations each")
+    print(f"  real launch Diagram          {f['real_us']:8.0f} µs per evaluation "
+          f"({f['real_per_floor']:.1f} x floor (b))")
+    print(f"  (a) plant alone              {f['plant_us']:8.0f} µs")
+    print(f"  (b) plant + one Python system{f['floor_us']:8.0f} µs  (the floor)")
+    print(f"  compiled kernels in the real {f['kernel_us']:8.0f} µs "
+          f"({f['kernel_calls']:.0f} calls per evaluation)")
+    print(f"  the run: {n} evaluations, x{st['simulated_time'] / st['wall_time']:.1f} "
+          f"simulated / wall; at {n} evaluations (b) alone allows at most "
+          f"x{st['simulated_time'] / (f['floor_us'] * 1e-6 * n):.0f}, (b) and the kernels "
+          f"x{st['simulated_time'] / ((f['floor_us'] + f['kernel_us']) * 1e-6 * n):.0f}")
     return 0
 
 
