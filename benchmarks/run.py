@@ -1,28 +1,31 @@
-"""drake-launch's speed in one table: the launches, their accuracy, the panel kernel against
-Capytaine, and sweeps.
+"""drake-launch's speed in the table the project's targets are stated in: the launches' speed
+and their cost per evaluation against Drake's floor, their accuracy, the panel kernel
+against Capytaine, and sweeps.
 
-    python benchmarks/run.py [--quick] [--repeat 3] [--sweep-launches 40]
+    python benchmarks/run.py [--quick] [--repeat 5] [--sweep-launches 40]
 
 Rows (measured on this machine, in this run; nothing is read from earlier runs):
 
 - **Launches** (scenario 1 with the paper's model, scenario 1 with BEM, the rough head seas
-  Hs 3 m with 200 components): simulated / wall time of the simulation (best of
-  --repeat; the start-up, i.e. the Diagram build and the kernels' first evaluation, is
-  excluded and shown apart), integrator steps, derivative evaluations (the recorder reads
-  each step end from the next step's first stage: +1 for the last), wall time per
-  evaluation, and the cost of one calculation of each system
-  with its inputs fixed (`bench_scenario1.per_system_cost`). Beside them, the floor of the
-  Diagram's wiring (`floor.py`: the same Diagram with every Python system reduced to
-  reading its inputs and writing stored outputs) and the highest ratio it allows at the
-  run's evaluation count, whatever the physics costs; and the time spent inside the
-  compiled kernels (`floor.KernelTimer`, in the same alternating blocks), with which that
-  floor gives the highest ratio any rewriting of the Python between the systems could
-  reach at this evaluation count with the same kernel calls.
-- **Accuracy** (skipped with --quick): each launch at its default settings against a
-  tight-tolerance reference (runge_kutta5, accuracy 1e-7, max step 0.01 s): the
+  Hs 3 m with 200 components):
+  - simulated / wall: the MEDIAN of --repeat runs of the CLI, ``drake-launch run SCENARIO
+    --out <tmp> --no-progress --no-figures``, each a process of its own, after one
+    warm-up run (so the numba kernels load from their cache); read from each run's
+    ``summary.json`` (``simulated_to_wall_time_ratio``: the simulation alone, the
+    start-up excluded; ``integrator.num_derivative_evaluations``). The CLI runs this
+    checkout's code (its folder first on PYTHONPATH). Targets 60x, 45x, 15x.
+  - one evaluation / floor (b): one `EvalTimeDerivatives` of the launch Diagram, in this
+    process at 20 plant states recorded in a run (`floor.recorded_states`), as a multiple
+    of the floor (b) of `floor.py` (the plant and one Python system writing a zero
+    generalized force) measured in the same alternating blocks (`floor.drake_floor`, best
+    block of each). Targets 10x, 12x, 25x. Printed with it: floor (a) (the plant alone),
+    the compiled kernels' time (`floor.KernelTimer`) and each effect's cost
+    (`bench_scenario1.per_effect_cost`).
+- **Accuracy** (skipped with --quick): the in-process run at the default settings against
+  a tight-tolerance reference (runge_kutta5, accuracy 1e-7, max step 0.01 s): the
   water-entry time, the exit velocity (at the end of the last ramp contact), the peak
   accelerations, the peak specific force and the peak contact force, as relative
-  differences; the issue asks for 1 %.
+  differences; within 1 %.
 - **Hydrostatics against Capytaine**: a 2,912-panel ellipsoid hull (6 x 2.8 x 1.5 m
   semi-axes) at 20 random poses (heel and trim to 25 deg, heave +-1 m) clipped at the
   still-water plane: the immersed volume and the centre of buoyancy's horizontal
@@ -30,15 +33,21 @@ Rows (measured on this machine, in this run; nothing is read from earlier runs):
   (`geometry.panels.clip_triangles` + `integrate_linear_pressure`) and from Capytaine
   (`Mesh.immersed_part()`, `disp_volume`, `center_of_buoyancy`), each timed per pose;
   agreement asked: volume 1e-6 relative, centre 1 mm.
-- **Sweeps** (skipped with --quick): launches per minute on 1 and 2 local Dask workers
-  (`bench_sweep.throughput`, 1 s launches of scenario 1); the issue asks 2 workers >= 1.8 x
+- **Sweeps** (skipped with --quick): launches per minute per worker on 1 and 2 local Dask
+  workers (`bench_sweep.throughput`, 1 s launches of scenario 1); 2 workers >= 1.8 x
   one. The machine's load average is printed with it: a busy machine lowers the ratio.
+
+The machine is shared and its speed drifts: the load average is printed at the start.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import shutil
+import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -47,63 +56,90 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 
-from bench_scenario1 import per_system_cost  # noqa: E402
-from floor import topology_floor  # noqa: E402
+from bench_scenario1 import per_effect_cost  # noqa: E402
+from floor import drake_floor, recorded_states  # noqa: E402
 
-SCENARIOS = HERE.parent / "scenarios"
+SCENARIOS = REPO / "scenarios"
+# (label, file, simulated / wall at least, one evaluation / floor (b) at most)
 LAUNCHES = (
-    ("scenario 1, paper model", "scenario1_still_water.yaml", 50.0),
-    ("scenario 1, BEM model", "scenario1_bem.yaml", 40.0),
-    ("rough head seas Hs 3 m, 200 components", "rough_head_seas_hs3.yaml", 15.0),
+    ("scenario 1, paper model", "scenario1_still_water.yaml", 60.0, 10.0),
+    ("scenario 1, BEM model", "scenario1_bem.yaml", 45.0, 12.0),
+    ("rough head seas Hs 3 m, 200 components", "rough_head_seas_hs3.yaml", 15.0, 25.0),
 )
 REFERENCE = ["simulation.integrator=runge_kutta5", "simulation.accuracy=1e-7",
              "simulation.max_step=0.01"]
 ACCURACY_LIMIT = 0.01
 
 
-def launch_figures(path: Path, repeat: int) -> dict:
+def cli_command() -> list[str]:
+    """The ``drake-launch`` console script beside this interpreter (or on PATH); else the
+    CLI module run by this interpreter."""
+    exe = Path(sys.executable).with_name("drake-launch")
+    if exe.exists():
+        return [str(exe)]
+    found = shutil.which("drake-launch")
+    return [found] if found else [sys.executable, "-m", "drake_launch.cli"]
+
+
+def cli_env() -> dict:
+    """This process's environment with the checkout first on PYTHONPATH, so that the CLI
+    runs this checkout's code (not an installed copy's)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH")]))
+    return env
+
+
+def cli_package_path() -> str:
+    """Where this interpreter imports drake_launch from with `cli_env` (the CLI's)."""
+    code = "import drake_launch; print(drake_launch.__file__)"
+    out = subprocess.run([sys.executable, "-c", code], env=cli_env(), capture_output=True,
+                         text=True, check=True)
+    return out.stdout.strip()
+
+
+def cli_run(path: Path, out: Path) -> dict:
+    """One ``drake-launch run`` of ``path`` into ``out``; its ``summary.json``."""
+    cmd = cli_command() + ["run", str(path), "--out", str(out), "--no-progress",
+                           "--no-figures"]
+    p = subprocess.run(cmd, env=cli_env(), capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited {p.returncode}:\n{p.stderr[-2000:]}")
+    return json.loads((out / "summary.json").read_text())
+
+
+def cli_figures(path: Path, repeat: int) -> dict:
+    """The median simulated / wall ratio and evaluation count of ``repeat`` CLI runs of
+    ``path``, after one warm-up run (module docstring); every run's ratio in ``ratios``."""
+    with tempfile.TemporaryDirectory(prefix="bench_cli_") as d:
+        cli_run(path, Path(d) / "warm-up")
+        runs = [cli_run(path, Path(d) / f"run{k}") for k in range(repeat)]
+    ratios = [r["simulated_to_wall_time_ratio"] for r in runs]
+    evals = [r["integrator"]["num_derivative_evaluations"] for r in runs]
+    return dict(ratio=statistics.median(ratios), ratios=ratios,
+                evals=statistics.median(evals),
+                steps=statistics.median(r["integrator"]["num_steps"] for r in runs),
+                wall=statistics.median(r["wall_time_s"] for r in runs),
+                startup=statistics.median(r["startup_time_s"] or 0.0 for r in runs))
+
+
+def evaluation_figures(path: Path) -> dict:
+    """In this process: one run of ``path`` (its result, for the accuracy rows), then at 20
+    of its recorded states the real evaluation against the floors (`floor.drake_floor`)
+    and each effect's cost (`bench_scenario1.per_effect_cost`)."""
     from drake_launch.diagram.launch_diagram import make_launch_diagram
     from drake_launch.scenario.load import load_scenario
     from drake_launch.sim.run import run_launch
 
-    s = load_scenario(path)
-    t0 = time.perf_counter()
-    ld = make_launch_diagram(s)
-    startup = time.perf_counter() - t0  # + the first run's warm-up evaluation, below
-    best = None
-    for k in range(repeat):
-        r = run_launch(launch=ld)
-        if k == 0:
-            startup += r.stats["startup_time"]
-        if best is None or r.stats["wall_time"] < best.stats["wall_time"]:
-            best = r
-    st = best.stats
-    rec = ld.systems["recorder"]
-    pick = np.linspace(0, len(rec.x) - 1, 20).astype(int)
-    states = [rec.x[i] for i in pick]
-    times = [rec.t[i] for i in pick]
-    floor = topology_floor(ld, states, times)
-    bound_us = floor["floor_us"] + floor["kernel_us"]
-    return dict(result=best, ratio=st["simulated_time"] / st["wall_time"],
-                eval_us=floor["real_us"], floor_us=floor["floor_us"],
-                # the floor's time for this run's evaluations: the highest ratio the
-                # wiring allows at this evaluation count, with the physics free
-                floor_ratio=st["simulated_time"] / (floor["floor_us"] * 1e-6
-                                                    * st["num_derivative_evaluations"]),
-                kernel_us=floor["kernel_us"], kernel_calls=floor["kernel_calls"],
-                # ... and with the compiled kernels' own time added: the highest ratio
-                # any Python glue between the systems could reach with the same calls
-                bound_ratio=st["simulated_time"] / (bound_us * 1e-6
-                                                    * st["num_derivative_evaluations"]),
-                wall=st["wall_time"], steps=st["num_steps"],
-                evals=st["num_derivative_evaluations"],
-                # the step ends are recorded from the next step's first stage
-                # (recorder.py): only the last costs an evaluation of its own
-                us_per_eval=st["wall_time"] / (st["num_derivative_evaluations"] + 1) * 1e6,
-                startup=startup,
-                systems=per_system_cost(ld, states, repeat=20))
+    ld = make_launch_diagram(load_scenario(path))
+    result = run_launch(launch=ld)
+    states, times = recorded_states(ld, 20)
+    f = drake_floor(ld, states, times)
+    f["effects"] = per_effect_cost(ld, states, times)
+    f["result"] = result
+    return f
 
 
 def outcome_metrics(r) -> dict:
@@ -179,31 +215,37 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
                     help="launches and hydrostatics only (no reference runs, no sweeps)")
-    ap.add_argument("--repeat", type=int, default=3, help="runs per launch; the best counts")
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="CLI runs per launch after one warm-up; the median counts")
     ap.add_argument("--sweep-launches", type=int, default=40,
                     help="launches per sweep throughput figure")
     args = ap.parse_args(argv)
+    if args.repeat < 1:
+        ap.error("--repeat must be at least 1")
     rows = []  # (what, figure, target, met)
-    print(f"load average at start: {os.getloadavg()[0]:.2f} (2-core machine: 0 is idle)\n")
+    print(f"load average at start: {os.getloadavg()[0]:.2f} (2-core machine: 0 is idle)")
+    print(f"CLI: {' '.join(cli_command())} (drake_launch from {cli_package_path()})\n")
 
-    for label, name, target in LAUNCHES:
-        f = launch_figures(SCENARIOS / name, args.repeat)
-        rows.append((f"{label}: simulated / wall", f"{f['ratio']:.1f}", f">= {target:g}",
-                     f["ratio"] >= target))
-        print(f"{label} ({name}): x{f['ratio']:.1f}, {f['wall']:.3f} s wall, "
-              f"{f['steps']} steps, {f['evals']} evaluations (+1 to record the last step), "
-              f"{f['us_per_eval']:.0f} µs per evaluation, start-up {f['startup']:.1f} s")
-        print("  µs per calculation: " + ", ".join(
-            f"{k} {v:.0f}" for k, v in sorted(f["systems"].items(), key=lambda kv: -kv[1])))
-        print(f"  one evaluation outside the Simulator {f['eval_us']:.0f} µs; the Diagram's "
-              f"wiring with no work in its systems (benchmarks/floor.py) {f['floor_us']:.0f} "
-              f"µs, which at {f['evals']} evaluations allows at most x{f['floor_ratio']:.0f}; "
-              f"the compiled kernels {f['kernel_us']:.0f} µs ({f['kernel_calls']:.0f} calls), "
-              f"with which the wiring allows at most x{f['bound_ratio']:.0f}")
-        rows.append((f"{label}: ratio the wiring alone allows", f"{f['floor_ratio']:.0f}",
-                     "—", None))
-        rows.append((f"{label}: ratio the wiring and the kernels allow",
-                     f"{f['bound_ratio']:.0f}", "—", None))
+    for label, name, target, multiple in LAUNCHES:
+        c = cli_figures(SCENARIOS / name, args.repeat)
+        rows.append((f"{label}: simulated / wall", f"{c['ratio']:.1f}", f">= {target:g}",
+                     c["ratio"] >= target))
+        print(f"{label} ({name}): x{c['ratio']:.1f} median of {args.repeat} CLI runs ("
+              + ", ".join(f"{r:.1f}" for r in c["ratios"])
+              + f"), {c['wall']:.3f} s wall, {c['steps']:.0f} steps, {c['evals']:.0f} "
+              f"evaluations, start-up {c['startup']:.1f} s (not in the ratio)")
+        f = evaluation_figures(SCENARIOS / name)
+        rows.append((f"{label}: one evaluation / floor (b)",
+                     f"{f['real_per_floor']:.1f} ({f['real_us']:.0f} / {f['floor_us']:.0f} µs)",
+                     f"<= {multiple:g}", f["real_per_floor"] <= multiple))
+        evals_s = c["evals"] * 1e-6
+        print(f"  one evaluation in-process {f['real_us']:.0f} µs; floor (a) the plant alone "
+              f"{f['plant_us']:.0f} µs, (b) the plant + one Python system {f['floor_us']:.0f} "
+              f"µs; the compiled kernels {f['kernel_us']:.0f} µs ({f['kernel_calls']:.0f} "
+              f"calls); at {c['evals']:.0f} evaluations (b) alone allows at most "
+              f"x{f['result'].stats['simulated_time'] / (f['floor_us'] * evals_s):.0f}")
+        print("  µs per call: " + ", ".join(
+            f"{k} {v:.0f}" for k, v in sorted(f["effects"].items(), key=lambda kv: -kv[1])))
         if not args.quick:
             acc = accuracy(SCENARIOS / name, f["result"])
             worst = max(acc, key=lambda k: abs(acc[k]))
@@ -228,18 +270,21 @@ def main(argv=None) -> int:
         with tempfile.TemporaryDirectory() as d:
             tp = [throughput(w, args.sweep_launches, 1.0, Path(d)) for w in (1, 2)]
         for r in tp:
-            rows.append((f"sweep, {r['workers']} worker(s): launches / min",
-                         f"{r['per_min']:.0f}", "—", None))
+            rows.append((f"sweep, {r['workers']} worker(s): launches / min per worker",
+                         f"{r['per_min'] / r['workers']:.0f}", "—", None))
             print(f"sweep {r['workers']} worker(s): {r['count']} launches in {r['wall']:.1f} s "
-                  f"({r['load']}; the launches had {r['core']:.0%} of a core)")
+                  f"= {r['per_min']:.0f} launches / min ({r['load']}; the launches had "
+                  f"{r['core']:.0%} of a core)")
         speedup = tp[1]["per_min"] / tp[0]["per_min"]
         rows.append(("sweep: 2 workers / 1", f"{speedup:.2f}", ">= 1.8", speedup >= 1.8))
 
+    print(f"\nload average at the end: {os.getloadavg()[0]:.2f}")
     w = max(len(r[0]) for r in rows)
-    print(f"\n{'':{w}}  {'figure':>32}  {'target':>10}  met")
+    f = max(len(r[1]) for r in rows)
+    print(f"\n{'what':{w}}  {'figure':>{f}}  {'target':>10}  met")
     for what, fig, target, met in rows:
         mark = "—" if met is None else ("yes" if met else "NO")
-        print(f"{what:{w}}  {fig:>32}  {target:>10}  {mark}")
+        print(f"{what:{w}}  {fig:>{f}}  {target:>10}  {mark}")
     return 0
 
 
