@@ -30,7 +30,7 @@ def main():
     args = ap.parse_args()
     s = load_scenario(args.scenario, args.overrides)
     ld = make_launch_diagram(s)
-    ws = ld.systems["wetted_surface"]
+    ws = ld.effects["wetted_surface"]
     nv = len(ws.panel_set.p_BV_B)
     nf = len(ws.panel_set.faces)
     print(f"scenario: {s.name}: {nf} panels, {nv} vertices on {len(ws.bodies)} hulls")
