@@ -19,7 +19,7 @@ def tipping(edge_nodes: int | None):
     ld = make_launch_diagram(s)
     if edge_nodes == 0:
         # Take the ramp's end-edge pair out to see what is lost without it.
-        contact = ld.systems["node_contact"]
+        contact = ld.effects["node_contact"]
         idx = [k for k, p in enumerate(contact.pairs) if p.nodes.name == "ramp_end_edge"][0]
         contact.model.pair_box[idx, 4] = -1.0  # depth limit below zero: never in contact
     r = run_launch(launch=ld)
