@@ -18,7 +18,7 @@ from tests.conftest import make_scenario, sliced_volume
 
 def buoyancy_potential(ld, pc, rho, g):
     U = 0.0
-    for hb in ld.systems["wetted_surface"].bodies:
+    for hb in ld.effects["wetted_surface"].bodies:
         X = ld.plant.EvalBodyPoseInWorld(pc, ld.plant.get_body(_index(hb.body_index)))
         mesh = hb.hull.to_trimesh()
         mesh.apply_transform(X.GetAsMatrix4())
@@ -34,10 +34,16 @@ def _index(i):
 
 
 def spring_potential(ld, pc, s):
-    contact = ld.systems["node_contact"]
-    poses = ld.plant.get_body_poses_output_port().Eval(pc)
-    vels = ld.plant.get_body_spatial_velocities_output_port().Eval(pc)
-    pen = contact.evaluate(poses, vels)[2]
+    contact = ld.effects["node_contact"]
+    # The poses and velocities of the contact's bodies, read from the plant.
+    X = [ld.plant.EvalBodyPoseInWorld(pc, ld.plant.get_body(_index(i)))
+         for i in contact.body_indices]
+    V = [ld.plant.EvalBodySpatialVelocityInWorld(pc, ld.plant.get_body(_index(i)))
+         for i in contact.body_indices]
+    pen = contact.evaluate(np.array([x.rotation().matrix() for x in X]),
+                           np.array([x.translation() for x in X]),
+                           np.array([v.rotational() for v in V]),
+                           np.array([v.translational() for v in V])).penetration
     E, Rmax = s.contact.stiffness, s.contact.max_force
     d_cap = Rmax / E
     U = np.where(pen <= d_cap, 0.5 * E * pen**2, 0.5 * E * d_cap**2 + Rmax * (pen - d_cap))

@@ -2,8 +2,8 @@
 
 With an added-mass solve the plant receives no spatial force, only the solve's τ
 (`hydro/added_mass.py`). Drake's `CalcInverseDynamics` with gravity, joint damping and
-every force system's spatial forces (`LaunchDiagram.applied_spatial_forces`, each applied
-once) gives the generalized force that the plant's v̇ still lacks: zero on every body
+the force host's net spatial force on each body (`LaunchDiagram.applied_spatial_forces`,
+each applied once) gives the generalized force that the plant's v̇ still lacks: zero on every body
 without added mass, and −(M_a v̇ + Jᵀβ) of the hulls' added mass (the inertia and
 velocity terms of the module docstring, rebuilt here from Drake's Jacobians and bias
 accelerations) where there is some. A force counted twice, or left out, shows as its own
@@ -59,9 +59,9 @@ def added_mass_forces(ld, ctx, vdot):
     current A_k about Bcm in body axes, J_B = diag(R, R)ᵀ J_Bcm, V = J_B v,
     β = A_k Tᵀ J̇v + [ω × (A_rr ω); 0]."""
     plant, pc = ld.plant, ld.plant_context(ctx)
-    am = ld.systems["added_mass"]
-    sub = am.GetMyContextFromRoot(ctx)
-    A = am.current(am._state.Eval(sub), am._areas.Eval(sub), am._centroids.Eval(sub))
+    am = ld.effects["added_mass"]
+    ws = ld.result(ctx, "wetted_surface")
+    A = am.current(plant.GetPositionsAndVelocities(pc), ws.wetted_area, ws.wetted_centroid)
     v = plant.GetVelocities(pc)
     out = np.zeros(plant.num_velocities())
     for h, Ak in zip(am.hulls, A, strict=True):
@@ -92,10 +92,9 @@ def test_every_force_acts_once(overrides):
     assert not ld.plant.get_applied_spatial_force_input_port().HasValue(
         ld.plant_context(ld.create_context()))  # τ carries the forces
     ctx = wet_moving_state(ld)
-    assert ld.systems["wetted_surface"].GetOutputPort("wetted_area").Eval(
-        ld.systems["wetted_surface"].GetMyContextFromRoot(ctx))[0] > 0.0  # module wet
+    assert ld.output(ctx, "wetted_surface.wetted_area")[0] > 0.0  # module wet
     r, vdot = residual(ld, ctx)
-    am = ld.systems["added_mass"]
+    am = ld.effects["added_mass"]
     if am.prescribed is not None:  # the ship's rows hold it on its path: not compared
         start = am.prescribed[0].floating_velocities_start_in_v()
         keep = np.r_[0:start, start + 6:len(r)]
