@@ -57,7 +57,7 @@ def hinge_inertia(ld, s) -> tuple[float, float]:
          + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
     A = 0.0
     ey = np.array([0.0, 1.0, 0.0])
-    for h in ld.systems["added_mass"].hulls:
+    for h in ld.effects["added_mass"].hulls:
         rc = r_cm if h.name == "ramp_structure" else p_cm
         V = np.concatenate([ey, np.cross(ey, rc)])
         A += V @ h.A0 @ V

@@ -34,7 +34,7 @@ def afloat(*extra):
 
 
 def module_hull(ld):
-    (h,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+    (h,) = [h for h in ld.effects["added_mass"].hulls if h.name == "module"]
     return h
 
 

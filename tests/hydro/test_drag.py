@@ -68,7 +68,7 @@ def test_box_decelerates_as_quadratic_drag_says(added_mass):
     ld = make_launch_diagram(s)
     A11 = 0.0
     if added_mass:
-        (hull,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+        (hull,) = [h for h in ld.effects["added_mass"].hulls if h.name == "module"]
         A11 = hull.A0[3, 3]
         assert A11 > 0.05 * m.mass  # the surge added mass is there and matters
     r = run_launch(launch=ld)
