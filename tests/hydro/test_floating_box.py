@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import LeafSystem
 
+from drake_launch.diagram.hull_forces import EffectSystem
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.forces.ports import ForceList, declare_spatial_force_output
 from drake_launch.hydro.linear_damping import LinearDamping
@@ -42,8 +43,9 @@ def damper(builder, plant, bodies):
     """Linear damping near critical in heave, roll and pitch of the module (M = 43.6 t,
     C_heave = ρ g L B ≈ 7e5 N/m, GM ≈ 3.6 m): it only brings the box to rest, and it
     vanishes there, so the rest state is the static equilibrium of the hydrostatics."""
-    return LinearDamping.AddToBuilder(builder, plant, bodies["module"],
-                                      (2e5, 2e5, 3e5), (4e5, 4e6, 4e6))
+    return EffectSystem.AddToBuilder(
+        builder, plant, LinearDamping.on_body(bodies["module"], (2e5, 2e5, 3e5),
+                                              (4e5, 4e6, 4e6)), name="linear_damping_module")
 
 
 def floating_box(*extra):

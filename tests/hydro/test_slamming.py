@@ -62,7 +62,7 @@ def test_drop_matches_the_momentum_solution():
     T = m.mass / (rho * L * B)
     S0 = L * B + 2 * (L + B) * T
     ld = make_launch_diagram(s)
-    (hull,) = [h for h in ld.systems["added_mass"].hulls if h.name == "module"]
+    (hull,) = [h for h in ld.effects["added_mass"].hulls if h.name == "module"]
     assert hull.S0 == pytest.approx(S0, rel=1e-9)
 
     def rhs(t, y):
@@ -102,7 +102,7 @@ def test_drop_matches_the_momentum_solution():
 
 
 def test_off_switches_give_the_foundation_model_exactly():
-    """Added mass and slamming off: the Diagram has none of their systems, and scenario 1
+    """Added mass and slamming off: the Diagram has none of their effects, and scenario 1
     gives the foundation model's timeseries to the last printed digit.
 
     tests/data/foundation_scenario1_3s.csv was written by the issue-2 model (hydrostatics,
@@ -111,7 +111,7 @@ def test_off_switches_give_the_foundation_model_exactly():
     s = load_scenario(SCENARIO1, ["simulation.duration=3.0", "simulation.sample_rate=50",
                                   "effects.added_mass=false", "effects.slamming=false"])
     ld = make_launch_diagram(s)
-    assert "added_mass" not in ld.systems and "slamming" not in ld.systems
+    assert "added_mass" not in ld.effects and "slamming" not in ld.effects
     r = run_launch(launch=ld)
     golden = (REPO / "tests" / "data" / "foundation_scenario1_3s.csv").read_text()
     # The golden file's columns in its own order (the timeseries groups its columns by the
