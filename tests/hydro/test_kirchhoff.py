@@ -41,11 +41,9 @@ def body_inertia(s, ld):
     M_rb = np.diag([*s.module.inertia, s.module.mass, s.module.mass, s.module.mass])
     ctx = ld.create_context()
     pc = ld.plant_context(ctx)
-    ws = ld.systems["wetted_surface"]
-    wc = ws.GetMyContextFromRoot(ctx)
     x = ld.plant.GetPositionsAndVelocities(pc)
-    A = ld.systems["added_mass"].current(x, ws.GetOutputPort("wetted_area").Eval(wc),
-                                         ws.GetOutputPort("wetted_centroid").Eval(wc))[0]
+    A = ld.effects["added_mass"].current(x, ld.output(ctx, "wetted_surface.wetted_area"),
+                                         ld.output(ctx, "wetted_surface.wetted_centroid"))[0]
     return M_rb, A
 
 
@@ -62,7 +60,7 @@ def test_munk_moment_of_a_body_translating_at_an_incidence(kirchhoff):
     ld = make_launch_diagram(s)
     M_rb, A = body_inertia(s, ld)
     r = run_launch(launch=ld)
-    h = ld.systems["added_mass"].hulls[0]
+    h = ld.effects["added_mass"].hulls[0]
     scale = A[3, 3] / A11  # the translational block is carried unchanged: s · diag(A0_tt)
     np.testing.assert_allclose(np.diag(A)[3:], scale * np.array([A11, A22, A33]), rtol=1e-12)
     assert scale == pytest.approx(2 * (L * B + L * H + B * H) / h.S0, rel=1e-6)
