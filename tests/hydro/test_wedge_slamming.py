@@ -66,8 +66,7 @@ def test_paper_slamming_on_a_wedge_against_von_karman_and_wagner(tmp_path):
     ld = make_launch_diagram(s)
     ctx = ld.create_context()
     pc = ld.plant_context(ctx)
-    slam = ld.systems["slamming"]
-    sc = slam.GetMyContextFromRoot(ctx)
+    slam = ld.effects["slamming"]
     row = [b.name for b in slam.bodies].index("module")
     (hull,) = [h for h in slam.hulls if h.name == "module"]
     rho = s.environment.water_density
@@ -84,7 +83,7 @@ def test_paper_slamming_on_a_wedge_against_von_karman_and_wagner(tmp_path):
         ld.plant.SetFreeBodyPose(pc, ld.bodies["module"], RigidTransform([40.0, 0.0, -z]))
         ld.plant.SetFreeBodySpatialVelocity(pc, ld.bodies["module"],
                                             SpatialVelocity(np.zeros(3), [0.0, 0.0, -V]))
-        W = slam.GetOutputPort("wrenches").Eval(sc).reshape(-1, 6)
+        W = ld.output(ctx, "slamming.wrenches").reshape(-1, 6)
         F.append(W[row, 5] / L)  # vertical force per metre of length
     F = np.array(F)
     inside = zs < HALF_BEAM * math.tan(BETA) - 0.02  # the V part, before the chines

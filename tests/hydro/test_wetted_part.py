@@ -98,16 +98,15 @@ def test_slamming_acts_where_the_wetted_area_grows():
     s = bow_drop_scenario()
     ld = make_launch_diagram(s)
     run_launch(launch=ld)
-    recorder, slam = ld.systems["recorder"], ld.systems["slamming"]
+    recorder, slam = ld.systems["recorder"], ld.effects["slamming"]
     ctx = ld.create_context()
     pc = ld.plant_context(ctx)
-    sc = slam.GetMyContextFromRoot(ctx)
     row = [b.name for b in slam.bodies].index("module")
     sn, cs = math.sin(PHI), math.cos(PHI)
     checked = 0
     for k in range(len(recorder.t)):
         ld.plant.SetPositionsAndVelocities(pc, recorder.x[k])
-        W = slam.GetOutputPort("wrenches").Eval(sc).reshape(-1, 6)
+        W = ld.output(ctx, "slamming.wrenches").reshape(-1, 6)
         m_Mo, f = W[row, :3], W[row, 3:]
         X = ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]).GetAsMatrix4()
         d = -(X[:3, :3] @ np.array([L, 0.0, 0.0]) + X[:3, 3])[2]  # bow edge's depth
@@ -136,7 +135,7 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     s = load_scenario(SCENARIO1, ["simulation.duration=2.5"])
     ld = make_launch_diagram(s)
     run_launch(launch=ld)
-    am, ws = ld.systems["added_mass"], ld.systems["wetted_surface"]
+    am = ld.effects["added_mass"]
     (h,) = [h for h in am.hulls if h.name == "module"]
     assert h.A0[5, 1] > 0.0  # level floating, centre of mass forward of mid-length
     ctx = ld.create_context()
@@ -145,9 +144,8 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     for t in (1.8, 2.0, 2.2, 2.5):
         i = int(np.argmin(np.abs(np.array(rec.t) - t)))
         ld.plant.SetPositionsAndVelocities(pc, rec.x[i])
-        wc = ws.GetMyContextFromRoot(ctx)
-        areas = ws.GetOutputPort("wetted_area").Eval(wc)
-        cen = ws.GetOutputPort("wetted_centroid").Eval(wc)
+        areas = ld.output(ctx, "wetted_surface.wetted_area")
+        cen = ld.output(ctx, "wetted_surface.wetted_centroid")
         A = am.current(rec.x[i], areas, cen)[0]
         X = ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]).GetAsMatrix4()
         A_strip = strip_added_mass(ld.layout.module_hull, X, s.module.center_of_mass,
@@ -168,7 +166,6 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     ld.plant.SetPositionsAndVelocities(pc, x)
     ld.plant.SetFreeBodyPose(pc, m, RigidTransform(X_ref))
     x = ld.plant.GetPositionsAndVelocities(pc)
-    wc = ws.GetMyContextFromRoot(ctx)
-    A = am.current(x, ws.GetOutputPort("wetted_area").Eval(wc),
-                   ws.GetOutputPort("wetted_centroid").Eval(wc))[0]
+    A = am.current(x, ld.output(ctx, "wetted_surface.wetted_area"),
+                   ld.output(ctx, "wetted_surface.wetted_centroid"))[0]
     np.testing.assert_allclose(A, h.A0, atol=1e-9 * np.abs(h.A0).max())
