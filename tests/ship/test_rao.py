@@ -128,14 +128,14 @@ def test_ramp_and_module_do_not_push_the_prescribed_ship(tmp_path):
 
 
 def test_sailing_ship_keeps_its_path_with_every_force_off():
-    """Forward speed with the ramp locked and every effect off: no force system at all, yet
+    """Forward speed with the ramp locked and every effect off: no force effect at all, yet
     the ship is prescribed (constant speed) and must not fall under gravity."""
     off = [f"effects.{e}=false" for e in ("hydrostatics", "drag", "contact", "added_mass",
                                            "slamming", "waves", "wind")]
     s = make_scenario("ship.forward_speed=2.0", "ramp.lock_angle_deg=26",
                       "module.present=false", "simulation.duration=1.0", *off)
     ld = make_launch_diagram(s)
-    assert "added_mass" in ld.systems
+    assert "added_mass" in ld.effects  # the inertia solve holds the ship on its path
     r = run_launch(launch=ld)
     p = r.poses["ship"][:, :3, 3]
     p0 = ld.ship_motion.state(0.0)[0].translation()

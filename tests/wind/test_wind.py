@@ -23,9 +23,9 @@ def test_wind_force_on_the_floating_box(direction):
     s.initial.module.position = [60.0, 0.0, -T]  # level, at rest, floating
     ld = make_launch_diagram(s)
     ctx = ld.create_context()
-    wind = ld.systems["wind"]
-    (F,) = wind.GetOutputPort("spatial_force").Eval(wind.GetMyContextFromRoot(ctx))
-    f = F.F_Bq_W.translational()
+    assert ld.effects["wind"].body_indices == (ld.body_index("module"),)
+    (W,) = ld.output(ctx, "wind.wrenches").reshape(-1, 6)  # [m_Bo; f] on the module, W
+    f = W[3:]
     b = math.radians(direction)
     free = m.height - T
     q = 0.5 * rho_a * CD
@@ -36,4 +36,4 @@ def test_wind_force_on_the_floating_box(direction):
     # Head wind (along +x): it presses on the trailing end face (x_M = 0), at mid-freeboard,
     # T + free/2 above the keel origin: m_y = r_z f_x.
     if direction == 0.0:
-        assert F.F_Bq_W.rotational()[1] == pytest.approx(fx * (T + free / 2), rel=1e-9)
+        assert W[1] == pytest.approx(fx * (T + free / 2), rel=1e-9)
