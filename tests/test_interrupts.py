@@ -3,18 +3,25 @@ line and no traceback, and leave the output folder as it was (the previous run's
 set, or nothing) with no temporary file or folder, both during the simulation and while
 the outputs are being written.
 
-Mid-write is made reproducible by the writer's test hook DRAKE_LAUNCH_TEST_WRITE_DELAY
-(seconds of pause after each file written into the temporary folder): the signal is sent
-once the first file is in the temporary folder. Each test is one `drake-launch` process
-(~3 s of imports, a fraction of a second simulated).
+Mid-simulation is made certain by the run's own progress bar: the signal is sent once the
+bar shows simulated time past zero (the bar moves from the simulator's monitor, inside
+Simulator.AdvanceTo), in a run far too long to end first. A fixed pause after the start
+cannot tell where it lands: before the simulation on a first run (the kernels compile in
+the start-up), or after it on a fast machine. Mid-write is made reproducible by the
+writer's test hook DRAKE_LAUNCH_TEST_WRITE_DELAY (seconds of pause after each file written
+into the temporary folder): the signal is sent once the first file is in the temporary
+folder. Each test is one `drake-launch` process (~3 s of imports, a fraction of a second
+simulated).
 """
 
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -47,9 +54,11 @@ def procs():
             proc.communicate()
 
 
-def _start(d: Path, duration: float, env=None, figures=False, procs=None):
+def _start(d: Path, duration: float, env=None, figures=False, procs=None, progress=False):
     args = [*CLI, "run", str(SCENARIO1), "--set", f"simulation.duration={duration}",
-            "--out", str(d / "out"), "--no-progress"]
+            "--out", str(d / "out")]
+    if not progress:
+        args.append("--no-progress")
     if not figures:
         args.append("--no-figures")
     proc = subprocess.Popen(args, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -57,6 +66,40 @@ def _start(d: Path, duration: float, env=None, figures=False, procs=None):
     if procs is not None:
         procs.append(proc)
     return proc
+
+
+class _Stderr:
+    """A process's stderr read as it comes, by a thread: a test can wait for what it says
+    (the progress bar) and the pipe never fills."""
+
+    def __init__(self, proc):
+        self._chunks = []
+        self._fd = proc.stderr.fileno()  # raw: the frames start with "\r" (text mode: "\n")
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self):
+        while chunk := os.read(self._fd, 65536):
+            self._chunks.append(chunk)
+
+    def text(self) -> str:
+        return b"".join(self._chunks).decode("utf-8", errors="replace")
+
+    def finish(self, timeout=60.0) -> str:
+        """Everything the process wrote, once it has closed its stderr."""
+        self._thread.join(timeout)
+        assert not self._thread.is_alive(), "the process kept its stderr open"
+        return self.text()
+
+
+#: A frame of the run's progress bar (`sim.run.run_launch`): "... | 1.23/600.00 s [...]".
+BAR = re.compile(r"\| *(\d+\.\d\d)/(\d+\.\d\d) s \[")
+
+
+def _simulated(err: str) -> float:
+    """The simulated time [s] the last whole frame of the progress bar shows (0 before)."""
+    frames = BAR.findall(err)
+    return float(frames[-1][0]) if frames else 0.0
 
 
 def _wait_for(predicate, proc, timeout=60.0):
@@ -87,12 +130,33 @@ def _previous_run(d: Path):
 
 @pytest.mark.parametrize("sig,code", SIGNALS)
 def test_interrupt_during_the_simulation_writes_nothing(tmp_path, sig, code, procs):
-    proc = _start(tmp_path, 600.0, procs=procs)  # ~30 s of simulation, interrupted early
+    # 600 s simulated: several seconds of simulation at the least, interrupted within a
+    # fraction of a second of its start.
+    proc = _start(tmp_path, 600.0, procs=procs, progress=True)
+    err = _Stderr(proc)
+    # Inside Simulator.AdvanceTo: the bar has moved past 0 s. The bound is generous: a
+    # first run compiles its kernels in the start-up (tens of seconds on a busy machine).
+    _wait_for(lambda: _simulated(err.text()) > 0.0, proc, timeout=300.0)
     # The temporary folder exists from before the simulation (the output path check).
-    _wait_for(lambda: _temporaries(tmp_path), proc)
-    time.sleep(3.0)  # inside Simulator.AdvanceTo (the 600 s run takes ~30 s)
-    line = _stop(proc, sig, code)
-    assert "nothing written" in line
+    assert _temporaries(tmp_path)
+    proc.send_signal(sig)
+    proc.wait(timeout=60)
+    text = err.finish()
+    assert proc.returncode == code, text
+    assert "Traceback" not in text, text
+    assert 0.0 < _simulated(text) < 600.0  # stopped during the simulation
+    # Before the bar: at most the start-up's notice of a first run's kernel compilation.
+    first, last = text.index("\r"), text.rindex("\r")
+    for ln in text[:first].splitlines():
+        assert not ln.strip() or (ln.startswith("drake-launch: ") and "kernels" in ln), text
+    # Between: the bar's frames only (and the blank that clears it when it closes).
+    for frame in text[first + 1:last].split("\r"):
+        assert not frame.strip() or BAR.search(frame), text
+    # After it is cleared: one line.
+    lines = [ln for ln in text[last + 1:].splitlines() if ln.strip()]
+    assert len(lines) == 1, text
+    assert lines[0].startswith("drake-launch: interrupted by " + signal.Signals(sig).name)
+    assert "nothing written" in lines[0]
     assert list(tmp_path.iterdir()) == []  # no output folder, no temporary folder
 
 
