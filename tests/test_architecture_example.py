@@ -40,7 +40,9 @@ def test_the_worked_example_runs_and_matches_joint_damping():
 
     ld = make_launch_diagram(make_scenario(*base, "ramp.hinge_damping=0"),
                              effects=EFFECTS + (Example,))
-    assert "hinge_friction" in ld.systems
+    # An effect of the host, not a system of the Diagram; its rows are a host output.
+    assert "hinge_friction" in ld.effects and "hinge_friction" not in ld.systems
+    assert ld.forces.HasOutputPort("hinge_friction.wrenches")
     got = run_launch(launch=ld)
     theta_ref, theta = ref["ramp_angle_deg"], got["ramp_angle_deg"]
     assert np.ptp(theta_ref) > 1.0  # the ramp does swing
