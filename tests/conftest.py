@@ -62,6 +62,16 @@ def Ry(theta: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
+def Rz(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def Rx(phi: float) -> np.ndarray:
+    c, s = math.cos(phi), math.sin(phi)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261212)
@@ -72,3 +82,26 @@ def fit_sinusoid(t, y, w):
     M = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
     c, s, _ = np.linalg.lstsq(M, y, rcond=None)[0]
     return math.hypot(c, s), math.atan2(s, c)
+
+
+def box_evaluation(size, R_WB, p_WBo, w_WB=None, v_WBo=None, waves=None, panel=0.5,
+                   **hydro):
+    """The box hull [0, L] x [0, B] x [0, H] (``size``, in its body frame: the body origin
+    at a keel corner) on body 1 at pose R_WB, p_WBo and velocity ω_WB, v_WBo, in an
+    `Evaluation` built by hand (body 0 the world, no Diagram), with the `WettedSurface`
+    stage evaluated in it. ``hydro``: the `HydroBody`'s displacement_fraction, C_F, C_P.
+    Returns (ev, the WettedSurface, the HydroBody)."""
+    from drake_launch.diagram.hull_forces import Evaluation
+    from drake_launch.geometry.hull import make_box_hull
+    from drake_launch.hydro.bodies import HydroBody
+    from drake_launch.hydro.wetted import WettedSurface
+
+    body = HydroBody("box", 1, make_box_hull("box", [0.0, 0.0, 0.0], size, panel), **hydro)
+    stage = WettedSurface([body])
+    z = np.zeros(3)
+    ev = Evaluation.of_arrays([np.eye(3), R_WB], [z, p_WBo],
+                              None if w_WB is None else [z, w_WB],
+                              None if v_WBo is None else [z, v_WBo], waves=waves)
+    ev.results[stage.NAME] = stage.calc(ev)
+    return ev, stage, body
+

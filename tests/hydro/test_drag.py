@@ -4,16 +4,18 @@ solution of m dv/dt = −k v²."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.geometry.hull import make_box_hull
 from drake_launch.geometry.panels import clip_triangles
-from drake_launch.hydro.drag import _drag_kernel, panel_drag
+from drake_launch.hydro.drag import PanelDrag, _drag_kernel, panel_drag
 from drake_launch.hydro.linear_damping import LinearDamping  # noqa: F401 (import check)
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
+from tests.conftest import Rz, box_evaluation, make_scenario
 
 RHO = 1025.0
 
@@ -77,3 +79,23 @@ def test_box_decelerates_as_quadratic_drag_says(added_mass):
                                    + CF * (m.length * m.breadth + 2 * m.length * T))
     v_exact = 2.0 / (1 + k * 2.0 * r.time / (m.mass + A11))
     np.testing.assert_allclose(r["module_vx"], v_exact, rtol=2e-3)
+
+
+def test_plate_on_the_water_pushed_down_on_hand_built_arrays():
+    """The `PanelDrag` effect on an `Evaluation` built by hand: a flat plate L x B x h,
+    yawed 25°, floating at draught T and moving down at U. Its wet bottom takes the
+    flat-plate pressure drag ½ ρ C_P U² L B, the wet strips of its four edges (height T)
+    friction ½ ρ C_F U² 2 (L + B) T, all upwards; by symmetry the sum acts over the plate's
+    centre. The dry top takes nothing."""
+    L, B, h, T, U, CF, CP = 6.0, 2.0, 0.2, 0.05, 2.0, 0.004, 0.9
+    R, p = Rz(math.radians(25.0)), np.array([2.0, 1.0, -T])
+    ev, stage, body = box_evaluation([L, B, h], R, p, v_WBo=[0.0, 0.0, -U], C_F=CF, C_P=CP)
+    effect = PanelDrag(RHO, [body], stage.panel_set.faces)
+    assert effect.body_indices == (1,)
+    (W,) = effect.wrenches(effect.calc(ev))
+    F = np.array([0.0, 0.0, 0.5 * RHO * U**2 * (CP * L * B + CF * 2 * (L + B) * T)])
+    c = p + R @ np.array([L / 2, B / 2, 0.0])
+    # Eq. (4) on exactly clipped flat panels: round-off only (1e-12 of the force, and of
+    # the force times the plate's length for the moment).
+    np.testing.assert_allclose(W[3:], F, rtol=0, atol=1e-12 * F[2])
+    np.testing.assert_allclose(W[:3], np.cross(c - p, F), rtol=0, atol=1e-12 * F[2] * L)

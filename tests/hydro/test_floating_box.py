@@ -19,9 +19,19 @@ from pydrake.systems.framework import LeafSystem
 from drake_launch.diagram.hull_forces import EffectSystem
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.forces.ports import ForceList, declare_spatial_force_output
+from drake_launch.hydro.hydrostatics import Hydrostatics
 from drake_launch.hydro.linear_damping import LinearDamping
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
+from tests.conftest import (
+    Rx,
+    Ry,
+    Rz,
+    box_evaluation,
+    box_mesh,
+    make_scenario,
+    sliced_volume,
+    transform,
+)
 
 
 class ConstantMoment(LeafSystem):
@@ -92,3 +102,43 @@ def test_box_heels_as_its_metacentric_height_says():
     # The wall-sided formula is exact for this box; 0.005 deg of 4 deg is GM to 0.13 %
     # (about 5 mm of GM = 3.56 m), far tighter than any stability criterion needs.
     assert np.mean(roll[tail]) == pytest.approx(4.0, abs=0.005)
+
+
+# -- the effect on hand-built arrays ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("fraction", [1.0, 0.25])
+def test_hydrostatics_of_a_level_box_is_its_buoyancy_at_its_centre(fraction):
+    """A box L x B x H, yawed 30°, level at draught T: F = φ ρ g L B T upwards, through
+    the centre of the immersed block, (L/2, B/2, T/2) above the keel corner in body axes;
+    the moment about the body origin is p_BoCB × F. By hand, no Diagram."""
+    L, B, H, T, rho, g = 8.0, 3.0, 2.0, 0.7, 1025.0, 9.81
+    R, p = Rz(math.radians(30.0)), np.array([4.0, -2.0, -T])
+    ev, _, body = box_evaluation([L, B, H], R, p, displacement_fraction=fraction)
+    effect = Hydrostatics(rho, g, [body])
+    assert effect.body_indices == (1,)
+    (W,) = effect.wrenches(effect.calc(ev))
+    F = np.array([0.0, 0.0, fraction * rho * g * L * B * T])
+    c = p + R @ np.array([L / 2, B / 2, T / 2])  # the immersed block's centre, z = −T/2
+    # The clipped panels are integrated exactly (pressure linear in depth): round-off only,
+    # 1e-12 of the force (and of the force times the box's size for the moment).
+    np.testing.assert_allclose(W[3:], F, rtol=0, atol=1e-12 * F[2])
+    np.testing.assert_allclose(W[:3], np.cross(c - p, F), rtol=0, atol=1e-12 * F[2] * L)
+
+
+def test_hydrostatics_of_a_heeled_box_against_trimesh():
+    """Heeled 12° and pitched 3°: the buoyancy ρ g V and its line of action through the
+    centre of the immersed volume, both from trimesh's capped slice of the same box (an
+    independent computation: divergence theorem on the sliced mesh)."""
+    L, B, H, rho, g = 8.0, 3.0, 2.0, 1025.0, 9.81
+    R = Rx(math.radians(12.0)) @ Ry(math.radians(3.0))
+    p = np.array([1.0, 0.5, -0.9])
+    ev, _, body = box_evaluation([L, B, H], R, p)
+    effect = Hydrostatics(rho, g, [body])
+    (W,) = effect.wrenches(effect.calc(ev))
+    V, c = sliced_volume(transform(box_mesh([0, 0, 0], [L, B, H]), R, p))
+    F = np.array([0.0, 0.0, rho * g * V])
+    # Both exact for a polyhedron: agreement to round-off (1e-9 relative leaves room for
+    # trimesh's slicing arithmetic, still 1e5 times below a panel's share of the force).
+    np.testing.assert_allclose(W[3:], F, rtol=0, atol=1e-9 * F[2])
+    np.testing.assert_allclose(W[:3], np.cross(c - p, F), rtol=0, atol=1e-9 * F[2] * L)

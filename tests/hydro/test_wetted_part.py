@@ -17,7 +17,7 @@ from drake_launch.hydro.reference import shift_added_mass
 from drake_launch.hydro.strip_theory import strip_added_mass
 from drake_launch.scenario.load import load_scenario
 from drake_launch.sim.run import run_launch
-from tests.conftest import SCENARIO1, Ry, make_scenario
+from tests.conftest import SCENARIO1, Ry, Rz, box_evaluation, make_scenario
 
 L, B, H = 12.3, 5.65, 2.5
 
@@ -169,3 +169,26 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     A = am.current(x, ld.output(ctx, "wetted_surface.wetted_area"),
                    ld.output(ctx, "wetted_surface.wetted_centroid"))[0]
     np.testing.assert_allclose(A, h.A0, atol=1e-9 * np.abs(h.A0).max())
+
+
+def test_wetted_surface_of_a_box_at_a_known_draught():
+    """The `WettedSurface` stage on hand-built arrays: a box L x B x H, yawed 40°, level at
+    draught T is wetted over its bottom and the lower T of its four walls,
+    S = L B + 2 (L + B) T, with its centroid over the box's centre at depth
+    (L B T + (L + B) T²) / S (the bottom at −T, the walls' strips at −T/2); lifted out of
+    the water it is dry, its centroid the body origin."""
+    Lb, Bb, Hb, T = 8.0, 3.0, 2.0, 0.7
+    R, p = Rz(math.radians(40.0)), np.array([-3.0, 5.0, -T])
+    ev, stage, _ = box_evaluation([Lb, Bb, Hb], R, p)
+    ws = ev.results[stage.NAME]
+    S = Lb * Bb + 2 * (Lb + Bb) * T
+    centre = p + R @ np.array([Lb / 2, Bb / 2, 0.0])
+    centre[2] = -(Lb * Bb * T + (Lb + Bb) * T**2) / S
+    # Exact clipping of flat panels: round-off only (1e-12 of the area, of the box size).
+    np.testing.assert_allclose(stage.output("wetted_area", ws), [S], rtol=1e-12)
+    np.testing.assert_allclose(stage.output("wetted_centroid", ws), centre, rtol=0,
+                               atol=1e-12 * Lb)
+    ev, stage, _ = box_evaluation([Lb, Bb, Hb], R, p + [0.0, 0.0, T + 0.1])
+    ws = ev.results[stage.NAME]
+    assert ws.panels.is_dry and stage.output("wetted_area", ws)[0] == 0.0
+    np.testing.assert_array_equal(stage.output("wetted_centroid", ws), p + [0.0, 0.0, T + 0.1])
