@@ -11,10 +11,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
+from drake_launch.hydro.reference import AddedMassHull
+from drake_launch.hydro.slamming import Slamming
 from drake_launch.output.write import timeseries_csv
 from drake_launch.scenario.load import load_scenario
 from drake_launch.sim.run import run_launch
-from tests.conftest import REPO, SCENARIO1, make_scenario
+from tests.conftest import REPO, SCENARIO1, Rz, box_evaluation, make_scenario
 
 PHI = math.radians(10.0)
 W0 = -3.0  # vertical speed at first touch [m/s]
@@ -118,3 +120,35 @@ def test_off_switches_give_the_foundation_model_exactly():
     # system that declares them), printed as timeseries.csv prints them.
     got = timeseries_csv({k: r.columns[k] for k in golden.splitlines()[0].split(",")})
     assert got == golden
+
+
+@pytest.mark.parametrize("U", [2.0, -1.5])
+def test_slamming_of_a_box_wetting_its_walls_on_hand_built_arrays(U):
+    """The `Slamming` effect on an `Evaluation` built by hand: a box L x B x H, yawed 20°,
+    level at draught d and moving down at U. Its walls wet at the known rate
+    Ṡ⁺ = 2 (L + B) U along the waterline (the bottom is already wholly wet), so with the
+    translational added mass a I at the wetted part, F = −(Ṡ⁺/S0) a (v − 0) =
+    2 (L + B) a U² / S0 upwards, acting where the area grows: the waterline's centroid,
+    over the box's centre. Rising (U < 0) the walls dry: no force."""
+    L, B, H, d, a = 8.0, 3.0, 2.0, 0.3, 4.0e4
+    S0 = L * B + 2 * (L + B) * 0.5  # a reference draught of 0.5 m
+    R, p = Rz(math.radians(20.0)), np.array([1.0, 2.0, -d])
+    ev, stage, body = box_evaluation([L, B, H], R, p, v_WBo=[0.0, 0.0, -U])
+    hull = AddedMassHull("box", 1, np.array([L / 2, B / 2, 0.8]), np.zeros((6, 6)), S0, 0,
+                         A_C0=np.diag([0.0, 0.0, 0.0, a, a, a]))
+    effect = Slamming(stage.bodies, [hull], stage.panel_set)
+    result = effect.calc(ev)
+    (W,) = effect.wrenches(result)
+    rate = 2 * (L + B) * U
+    # The face rates are central differences of areas exactly quadratic in the depth
+    # (the waterline lies between two rows of vertices): round-off only, 1e-9 relative
+    # covers the areas' ~1e-13 cancellation in a 0.2 mm step.
+    np.testing.assert_allclose(effect.output("wetted_area_rate", result),
+                               [rate, max(rate, 0.0)], rtol=1e-9)
+    if U < 0:
+        np.testing.assert_array_equal(W, np.zeros(6))
+        return
+    F = np.array([0.0, 0.0, 2 * (L + B) * a * U**2 / S0])
+    G = p + R @ np.array([L / 2, B / 2, d])  # on the waterline, over the centre
+    np.testing.assert_allclose(W[3:], F, rtol=0, atol=1e-9 * F[2])
+    np.testing.assert_allclose(W[:3], np.cross(G - p, F), rtol=0, atol=1e-9 * F[2] * L)
