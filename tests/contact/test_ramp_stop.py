@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from drake_launch.contact.ramp_stop import stop_torque
+from drake_launch.contact.ramp_stop import RampStop, stop_torque
+from drake_launch.diagram.hull_forces import Evaluation
 from drake_launch.sim.run import run_launch
-from tests.conftest import make_scenario
+from tests.conftest import Rx, Ry, make_scenario
 
 
 def test_ramp_held_at_36_deg_when_the_water_cannot_hold_it():
@@ -45,3 +46,32 @@ def test_stop_law_pushes_and_never_pulls():
     # Coming off the stop fast: the damper would pull; the stop gives nothing.
     assert stop_torque(hi + 0.001, -1.0, lo, hi, k, c) == 0.0
     assert stop_torque(lo - 0.01, 0.0, lo, hi, k, c) == pytest.approx(k * 0.01)
+
+
+@pytest.mark.parametrize("theta_deg, rate, expected", [
+    (36.5, 0.2, lambda k, c, d: -(k * d + c * 0.2)),  # past the upper stop, going on
+    (36.5, -1.0, lambda k, c, d: 0.0),  # leaving it faster than the spring pushes: free
+    (-0.4, -0.1, lambda k, c, d: k * d + c * 0.1),  # past the lower stop
+    (20.0, 3.0, lambda k, c, d: 0.0),  # between the stops
+])
+def test_stop_effect_on_hand_built_arrays(theta_deg, rate, expected):
+    """The `RampStop` effect on an `Evaluation` built by hand (state [θ, 0, θ̇], ship
+    heeled and trimmed): by the one-sided law, τ = −(k δ + c θ̇) past the upper stop and
+    k δ − c θ̇ past the lower one (δ ≥ 0 how far past), each only while it pushes back,
+    as a moment ±τ y_S on the ramp and the ship (the hinge axis y_S in W)."""
+    lo, hi, k, c = 0.0, math.radians(36.0), 2e9, 1e8
+    stop = RampStop(0, 2, 2, 1, lo, hi, k, c)  # θ = x[0], θ̇ = x[2]; ramp 2, ship 1
+    assert stop.body_indices == (2, 1)
+    theta = math.radians(theta_deg)
+    d = max(theta - hi, lo - theta, 0.0)
+    R_WS = Rx(math.radians(4.0)) @ Ry(math.radians(-2.0))
+    I, z = np.eye(3), np.zeros(3)
+    ev = Evaluation.of_arrays([I, R_WS, I], [z, [0.0, 0.0, 8.0], [1.0, 0.0, 8.0]],
+                              x=[theta, 0.0, rate])
+    result = stop.calc(ev)
+    tau = expected(k, c, d)
+    assert stop.output("stop_torque", result)[0] == pytest.approx(tau, rel=1e-12, abs=0.0)
+    W = stop.wrenches(result)
+    y_S = R_WS[:, 1]
+    np.testing.assert_allclose(W, [[*(tau * y_S), 0, 0, 0], [*(-tau * y_S), 0, 0, 0]],
+                               rtol=1e-12, atol=0.0)
