@@ -1,16 +1,24 @@
 """Added mass as inertia: natural periods against T = 2π √((M + A)/C), a body with three
-times its mass in added mass against the analytic motion, and the ramp's pitch about its
-hinge against the independent hinge moment balance."""
+times its mass in added mass against the analytic motion, the ramp's pitch about its
+hinge against the independent hinge moment balance, and the inertia solve alone on
+hand-built arrays against Newton's law."""
 
 from __future__ import annotations
 
 import math
+import types
 
 import numpy as np
 import pytest
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import SpatialInertia, UnitInertia
 from scipy.optimize import brentq
 
+from drake_launch.diagram.hull_forces import Evaluation
 from drake_launch.diagram.launch_diagram import make_launch_diagram
+from drake_launch.hydro.added_mass import AddedMass
+from drake_launch.hydro.reference import AddedMassHull
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario
 from tests.diagram.test_ramp_equilibrium import hinge_inertia, hinge_moment
@@ -115,3 +123,42 @@ def test_three_times_its_mass_in_added_mass_is_stable_and_exact():
     np.testing.assert_allclose(r["module_z"] - z0, 0.5 * acc * r.time**2, atol=1e-5)
     np.testing.assert_allclose(r["module_az"], acc, rtol=1e-6)
     assert np.all(np.abs(r["module_vx"]) < 1e-9)
+
+
+@pytest.mark.parametrize("wet", [1.0, 0.5, 0.0])
+def test_inertia_solve_of_one_body_on_hand_built_arrays(wet):
+    """The inertia solve (`AddedMass.solve`) alone, on an `Evaluation` built by hand: one
+    free body (mass m, principal inertias I_i, centre of mass at its origin, level) with a
+    diagonal added mass A0 held at its centre of mass, wetted to the fraction s = S/S0 of
+    its reference area, at rest under gravity and a net wrench [M; F]. Newton per axis:
+    ω̇_i = M_i / (I_i + s A_i), v̇ = (F + m g) / (m + s A), and the generalized force the
+    plant needs to produce that with its own gravity is τ = [I ω̇; m (v̇ − g)]."""
+    m, I = 5.0e3, np.array([2.0e3, 3.0e3, 4.0e3])
+    A = np.array([1.0e3, 5.0e3, 2.0e3, 3.0e3, 6.0e3, 9.0e3])  # [rot; trans], body axes
+    plant = MultibodyPlant(0.0)
+    body = plant.AddRigidBody("box", SpatialInertia(m, np.zeros(3), UnitInertia(*(I / m))))
+    plant.Finalize()
+    ctx = plant.CreateDefaultContext()
+    p = np.array([0.0, 0.0, -1.0])
+    plant.SetFreeBodyPose(ctx, body, RigidTransform(p))
+    x = plant.GetPositionsAndVelocities(ctx)
+    S0 = 40.0
+    i = int(body.index())
+    solve = AddedMass(plant, [AddedMassHull("box", i, np.zeros(3), np.diag(A), S0, 0)])
+    solve.bind([i])
+    ev = Evaluation.of_arrays([np.eye(3)] * 2, [np.zeros(3), p], x=x, plant_context=ctx)
+    ev.v = x[plant.num_positions():]  # of_arrays leaves the whole [q; v] there
+    # The wetted surface's result as the solve reads it: area and centroid (here the
+    # centre of mass, so A0 needs no shifting).
+    ev.results["wetted_surface"] = types.SimpleNamespace(
+        wetted_area=np.array([wet * S0]), wetted_centroid=p[None, :])
+    wrench = np.array([[4.0e3, -2.0e3, 1.0e3, 3.0e4, -1.0e4, 2.0e4]])  # [M; F] at Bo, W
+    sol = solve.solve(ev, wrench)
+    g = np.array([0.0, 0.0, -9.81])
+    alpha = wrench[0, :3] / (I + wet * A[:3])
+    a = (wrench[0, 3:] + m * g) / (m + wet * A[3:])
+    # A 6 x 6 solve of diagonal systems: round-off only.
+    np.testing.assert_allclose(sol.vdot, [*alpha, *a], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(sol.tau, [*(I * alpha), *(m * (a - g))], rtol=1e-12,
+                               atol=1e-9)
+    np.testing.assert_allclose(solve.output("added_mass", sol), wet * A, rtol=1e-12)
