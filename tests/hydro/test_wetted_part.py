@@ -17,7 +17,7 @@ from drake_launch.hydro.reference import shift_added_mass
 from drake_launch.hydro.strip_theory import strip_added_mass
 from drake_launch.scenario.load import load_scenario
 from drake_launch.sim.run import run_launch
-from tests.conftest import SCENARIO1, Ry, make_scenario
+from tests.conftest import SCENARIO1, Ry, Rz, box_evaluation, make_scenario
 
 L, B, H = 12.3, 5.65, 2.5
 
@@ -98,16 +98,15 @@ def test_slamming_acts_where_the_wetted_area_grows():
     s = bow_drop_scenario()
     ld = make_launch_diagram(s)
     run_launch(launch=ld)
-    recorder, slam = ld.systems["recorder"], ld.systems["slamming"]
+    recorder, slam = ld.systems["recorder"], ld.effects["slamming"]
     ctx = ld.create_context()
     pc = ld.plant_context(ctx)
-    sc = slam.GetMyContextFromRoot(ctx)
     row = [b.name for b in slam.bodies].index("module")
     sn, cs = math.sin(PHI), math.cos(PHI)
     checked = 0
     for k in range(len(recorder.t)):
         ld.plant.SetPositionsAndVelocities(pc, recorder.x[k])
-        W = slam.GetOutputPort("wrenches").Eval(sc).reshape(-1, 6)
+        W = ld.output(ctx, "slamming.wrenches").reshape(-1, 6)
         m_Mo, f = W[row, :3], W[row, 3:]
         X = ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]).GetAsMatrix4()
         d = -(X[:3, :3] @ np.array([L, 0.0, 0.0]) + X[:3, 3])[2]  # bow edge's depth
@@ -136,7 +135,7 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     s = load_scenario(SCENARIO1, ["simulation.duration=2.5"])
     ld = make_launch_diagram(s)
     run_launch(launch=ld)
-    am, ws = ld.systems["added_mass"], ld.systems["wetted_surface"]
+    am = ld.effects["added_mass"]
     (h,) = [h for h in am.hulls if h.name == "module"]
     assert h.A0[5, 1] > 0.0  # level floating, centre of mass forward of mid-length
     ctx = ld.create_context()
@@ -145,9 +144,8 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     for t in (1.8, 2.0, 2.2, 2.5):
         i = int(np.argmin(np.abs(np.array(rec.t) - t)))
         ld.plant.SetPositionsAndVelocities(pc, rec.x[i])
-        wc = ws.GetMyContextFromRoot(ctx)
-        areas = ws.GetOutputPort("wetted_area").Eval(wc)
-        cen = ws.GetOutputPort("wetted_centroid").Eval(wc)
+        areas = ld.output(ctx, "wetted_surface.wetted_area")
+        cen = ld.output(ctx, "wetted_surface.wetted_centroid")
         A = am.current(rec.x[i], areas, cen)[0]
         X = ld.plant.EvalBodyPoseInWorld(pc, ld.bodies["module"]).GetAsMatrix4()
         A_strip = strip_added_mass(ld.layout.module_hull, X, s.module.center_of_mass,
@@ -168,7 +166,29 @@ def test_added_mass_is_A0_at_the_reference_and_follows_the_wetted_end():
     ld.plant.SetPositionsAndVelocities(pc, x)
     ld.plant.SetFreeBodyPose(pc, m, RigidTransform(X_ref))
     x = ld.plant.GetPositionsAndVelocities(pc)
-    wc = ws.GetMyContextFromRoot(ctx)
-    A = am.current(x, ws.GetOutputPort("wetted_area").Eval(wc),
-                   ws.GetOutputPort("wetted_centroid").Eval(wc))[0]
+    A = am.current(x, ld.output(ctx, "wetted_surface.wetted_area"),
+                   ld.output(ctx, "wetted_surface.wetted_centroid"))[0]
     np.testing.assert_allclose(A, h.A0, atol=1e-9 * np.abs(h.A0).max())
+
+
+def test_wetted_surface_of_a_box_at_a_known_draught():
+    """The `WettedSurface` stage on hand-built arrays: a box L x B x H, yawed 40°, level at
+    draught T is wetted over its bottom and the lower T of its four walls,
+    S = L B + 2 (L + B) T, with its centroid over the box's centre at depth
+    (L B T + (L + B) T²) / S (the bottom at −T, the walls' strips at −T/2); lifted out of
+    the water it is dry, its centroid the body origin."""
+    Lb, Bb, Hb, T = 8.0, 3.0, 2.0, 0.7
+    R, p = Rz(math.radians(40.0)), np.array([-3.0, 5.0, -T])
+    ev, stage, _ = box_evaluation([Lb, Bb, Hb], R, p)
+    ws = ev.results[stage.NAME]
+    S = Lb * Bb + 2 * (Lb + Bb) * T
+    centre = p + R @ np.array([Lb / 2, Bb / 2, 0.0])
+    centre[2] = -(Lb * Bb * T + (Lb + Bb) * T**2) / S
+    # Exact clipping of flat panels: round-off only (1e-12 of the area, of the box size).
+    np.testing.assert_allclose(stage.output("wetted_area", ws), [S], rtol=1e-12)
+    np.testing.assert_allclose(stage.output("wetted_centroid", ws), centre, rtol=0,
+                               atol=1e-12 * Lb)
+    ev, stage, _ = box_evaluation([Lb, Bb, Hb], R, p + [0.0, 0.0, T + 0.1])
+    ws = ev.results[stage.NAME]
+    assert ws.panels.is_dry and stage.output("wetted_area", ws)[0] == 0.0
+    np.testing.assert_array_equal(stage.output("wetted_centroid", ws), p + [0.0, 0.0, T + 0.1])
