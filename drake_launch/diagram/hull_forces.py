@@ -55,9 +55,11 @@ class Evaluation:
 
     @classmethod
     def of_arrays(cls, R_WB, p_WBo, w_WB=None, v_WBo=None, t: float = 0.0, x=None,
-                  waves=None, states=None, plant_context=None) -> Evaluation:
+                  waves=None, states=None, plant_context=None, nq: int | None = None
+                  ) -> Evaluation:
         """An evaluation built by hand (tests, users' studies): poses and velocities of
-        every body (row = BodyIndex), zero velocities and still water by default."""
+        every body (row = BodyIndex), zero velocities and still water by default; ``x``
+        the plant's [q; v] with ``nq`` positions (v = x[nq:])."""
         ev = cls()
         p = np.asarray(p_WBo, float).reshape(-1, 3)
         n = len(p)
@@ -71,7 +73,7 @@ class Evaluation:
         ev._set_kinematics(X, V)
         ev.t = float(t)
         ev.x = np.zeros(0) if x is None else np.asarray(x, float)
-        ev.v = ev.x
+        ev.v = ev.x[nq:] if nq is not None else np.zeros(0)
         ev.waves = WaveSnapshot.model() if waves is None else waves
         ev.states = dict(states or {})
         ev.results = {}
@@ -83,20 +85,20 @@ class Evaluation:
         fresh contiguous arrays gathered once per evaluation for each index array."""
         key = ("pose", id(body_indices))
         got = self._gathered.get(key)
-        if got is None:
-            got = self._gathered[key] = (self.R_WB.take(body_indices, axis=0),
+        if got is None or got[0] is not body_indices:  # (an id reused by a new array)
+            got = self._gathered[key] = (body_indices, self.R_WB.take(body_indices, axis=0),
                                          self.p_WBo.take(body_indices, axis=0))
-        return got
+        return got[1], got[2]
 
     def velocity(self, body_indices):
         """(ω_WB (n, 3), v_WBo (n, 3)) of the bodies ``body_indices`` (an int array),
         gathered once per evaluation for each index array."""
         key = ("velocity", id(body_indices))
         got = self._gathered.get(key)
-        if got is None:
-            got = self._gathered[key] = (self.w_WB.take(body_indices, axis=0),
+        if got is None or got[0] is not body_indices:
+            got = self._gathered[key] = (body_indices, self.w_WB.take(body_indices, axis=0),
                                          self.v_WBo.take(body_indices, axis=0))
-        return got
+        return got[1], got[2]
 
 
 class Pass(NamedTuple):

@@ -1,15 +1,12 @@
-"""The base of every force system: ports, compiled vector helpers, the per-body wrench sum,
-declared records, and the shape of an effect.
+"""The base of every effect: the `Effect` shape, compiled vector helpers, the per-body sum
+of wrench rows, declared records, and ports for users' own force systems.
 
-- `ports.py`: reading the plant's pose/velocity lists into numpy, `declare_force_outputs`
-  (one calculation of [m_Bo; f] per body feeding a `spatial_force` list and a `wrenches`
-  vector), reusable force lists.
+- `effect.py`: `Effect`, what the force host asks of each physical effect.
 - `kernels.py`: compiled cross product, point velocity and wrench accumulation, inlined
   into the panel, drag, contact, wind, slamming and added-mass kernels.
-- `wrench_sum.py`: `WrenchSum`, the force systems' wrenches summed per body for the plant
-  and the added-mass solve.
-- `records.py`: `Record` / `Column`, what a system writes into the timeseries and summary.
-- `effect.py`: `Effect`, what the Diagram assembly asks of each physical effect.
+- `wrench_sum.py`: `sum_rows`, wrench rows summed per body in row order.
+- `records.py`: `Record` / `Column`, what an effect writes into the timeseries and summary.
+- `ports.py`: `declare_force_outputs` and `ForceList` for users' own LeafSystems.
 
 Nothing here knows any physics; the effects (`hydro/`, `contact/`, `wind/`, ...) build on it.
 """

@@ -1,52 +1,19 @@
-"""Helpers shared by the force LeafSystems: reading Drake pose/velocity lists into numpy
-and packing spatial forces into the plant's `applied_spatial_force` list type.
+"""Ports for users' own force LeafSystems, and the force list type of the plant.
 
-Every force system of the package declares its outputs with `declare_force_outputs`: one
-cached calculation of [m_Bo; f] per body (moment about the body origin Bo, both in W)
-feeds two ports, `spatial_force` (the plant's list type) and `wrenches` (the same numbers
-as a vector, which the added-mass solve and the records read without converting Drake
-force objects back to numpy).
+`declare_force_outputs` gives a system a `wrenches` vector ([m_Bo; f] per body, W) and a
+`spatial_force` list from one calculation: such a system joins a launch's force host
+(`make_launch_diagram(extra_forces=...)`), which sums its rows with the effects'.
+`ForceList` reuses `ExternallyAppliedSpatialForce` objects for an output port.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce, SpatialVelocity
+from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector
-
-
-def declare_pose_inputs(system, with_velocities: bool = True):
-    """Declare the `body_poses` (and `body_spatial_velocities`) abstract input ports, with
-    the same types as the plant's outputs of those names."""
-    poses = system.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
-    vels = None
-    if with_velocities:
-        vels = system.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()])
-        )
-    return poses, vels
-
-
-def pose_arrays(poses, body_indices, R_out, p_out):
-    """Fill R_out[k] = R_WB and p_out[k] = p_WoBo_W of body ``body_indices[k]`` from the
-    plant's `body_poses` list (one pybind call per body)."""
-    for k, i in enumerate(body_indices):
-        X = poses[i].GetAsMatrix34()
-        R_out[k] = X[:, :3]
-        p_out[k] = X[:, 3]
-
-
-def velocity_arrays(vels, body_indices, w_out, v_out):
-    """Fill w_out[k] = ω_WB_W and v_out[k] = v_WBo_W from the plant's
-    `body_spatial_velocities` list."""
-    for k, i in enumerate(body_indices):
-        V = vels[i].get_coeffs()
-        w_out[k] = V[:3]
-        v_out[k] = V[3:]
 
 
 def declare_force_outputs(system, body_indices, calc, prerequisites):
