@@ -185,6 +185,7 @@ def outcomes():
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(EXPECT))
 def test_bad_argument_raises_one_line(outcomes, name):
     kind, message = outcomes[name]

@@ -534,6 +534,7 @@ REPRESENTATIVES = ["document: alias bomb", "non-finite: inf in a centre of mass"
                    "outputs: --out names a file"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", [p for p in ALL if p.id in REPRESENTATIVES])
 def test_representatives_in_a_subprocess(case, tmp_path):
     """The interpreter's own exit status and stderr: no traceback, one line, nothing
@@ -559,6 +560,7 @@ def test_out_is_checked_before_a_long_simulation(tmp_path, capsys):
     check_one_line(err, ["--out", "not a folder"])
 
 
+@pytest.mark.slow
 def test_play_with_a_bad_host_fails_within_seconds(tmp_path):
     # The default port made Drake's Meshcat try 1000 ports on the bad host: a silent hang.
     run = tmp_path / "run"
@@ -596,6 +598,7 @@ def test_a_mesh_of_the_stated_size_within_the_tolerance_is_accepted(tmp_path):
     assert s.module.hull_mesh.endswith("hull.stl")
 
 
+@pytest.mark.slow
 def test_umask_is_followed(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     script = ("import os, sys; os.umask(0o027); from drake_launch.cli import main; "

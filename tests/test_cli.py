@@ -27,6 +27,7 @@ def test_help_lists_commands_and_options():
         assert opt in out
 
 
+@pytest.mark.slow
 def test_run_writes_every_output(tmp_path):
     p = run("run", SCENARIO1, "--set", "simulation.duration=1.0", "--out", tmp_path / "o",
             "--no-progress")
@@ -47,6 +48,7 @@ def test_run_writes_every_output(tmp_path):
         assert col in header
 
 
+@pytest.mark.slow
 def test_run_of_ramp_and_pontoon_alone(tmp_path):
     """`module.present: false` (the ramp and pontoon alone) runs and says so: the ramp's
     figures and columns, none of a module that is not there (no peaks of zeros)."""
@@ -80,6 +82,7 @@ def test_missing_scenario_file_exits_2(tmp_path):
     assert p.returncode == 2 and "not found" in p.stderr and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 def test_diverging_run_exits_3_with_time_body_and_cause(tmp_path):
     # A module thrown at 5 m/s against a 2 m/s speed limit: stopped at once.
     p = run("run", SCENARIO1, "--set", "simulation.max_speed=2.0", "--set",
@@ -91,12 +94,14 @@ def test_diverging_run_exits_3_with_time_body_and_cause(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_show_prints_all_keys():
     p = run("show", SCENARIO1)
     assert p.returncode == 0
     assert "hinge_height: 7.0" in p.stdout and "stiffness:" in p.stdout
 
 
+@pytest.mark.slow
 def test_model_writes_sdf_and_meshes(tmp_path):
     p = run("model", SCENARIO1, "--out", tmp_path / "m")
     assert p.returncode == 0
@@ -122,6 +127,7 @@ def test_an_unusable_cache_folder_is_refused_before_any_work(tmp_path, var):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_summary_json_is_strict_json(tmp_path):
     """JSON has no NaN or Infinity: a fixed-step run's smallest error-controlled step (not
     a number) and a release never reached (t = inf) are written as null, and the file
@@ -139,6 +145,7 @@ def test_summary_json_is_strict_json(tmp_path):
     assert s["release_time"] is None and s["integrator"]["smallest_step"] is None
 
 
+@pytest.mark.slow
 def test_a_module_held_to_the_end_has_the_peaks_of_the_whole_run(tmp_path):
     """A release after the run's end: the module is held throughout, and its peaks are
     those of the whole run (the contact's settling at about 0.1 s is the largest force,

@@ -128,6 +128,7 @@ def _previous_run(d: Path):
     return _tree(d / "out")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig,code", SIGNALS)
 def test_interrupt_during_the_simulation_writes_nothing(tmp_path, sig, code, procs):
     # 600 s simulated: several seconds of simulation at the least, interrupted within a
@@ -160,6 +161,7 @@ def test_interrupt_during_the_simulation_writes_nothing(tmp_path, sig, code, pro
     assert list(tmp_path.iterdir()) == []  # no output folder, no temporary folder
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig,code", SIGNALS)
 def test_interrupt_while_writing_keeps_the_previous_run_whole(tmp_path, sig, code, procs):
     before = _previous_run(tmp_path)
@@ -176,6 +178,7 @@ def test_interrupt_while_writing_keeps_the_previous_run_whole(tmp_path, sig, cod
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporaries
 
 
+@pytest.mark.slow
 def test_interrupt_while_writing_a_first_run_leaves_nothing(tmp_path, procs):
     proc = _start(tmp_path, 0.3, env={"DRAKE_LAUNCH_TEST_WRITE_DELAY": "2"}, procs=procs)
     _wait_for(lambda: any(p.is_file() for t in _temporaries(tmp_path) for p in t.iterdir()),
@@ -184,6 +187,7 @@ def test_interrupt_while_writing_a_first_run_leaves_nothing(tmp_path, procs):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_a_second_run_replaces_the_whole_set(tmp_path):
     before = _previous_run(tmp_path)
     assert {"fig6_outlines.png", "fig7_accelerations.png"} <= set(before)

@@ -35,6 +35,7 @@ def wheel(tmp_path_factory) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_wheel_holds_every_package_and_model_file(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     for init in (REPO / "drake_launch").rglob("__init__.py"):
@@ -61,6 +62,7 @@ def _run(site: Path, cache: Path, cwd: Path, *args):
                           capture_output=True, text=True, timeout=900)
 
 
+@pytest.mark.slow
 def test_first_run_from_a_read_only_install(wheel, tmp_path):
     site = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target",

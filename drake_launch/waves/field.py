@@ -147,9 +147,17 @@ class WaveField:
 
     # -- kinematics (compiled: waves/kernels.py) --------------------------------------
     def _args(self, t: float):
+        """The kernels' arguments at time t, kept for a repeated time (the hull surface,
+        the slamming water velocity and the added mass's water acceleration of one
+        evaluation ask at one time)."""
+        last = getattr(self, "_last_args", None)
+        if last is not None and last[0] == t:
+            return last[1]
         a = self.amplitude * self.ramp_factor(t)
         h = self.depth if math.isfinite(self.depth) else -1.0  # kernels: h <= 0 is deep
-        return a, self.omega, self.k, self.kx, self.ky, self.phase, float(t), h
+        args = (a, self.omega, self.k, self.kx, self.ky, self.phase, float(t), h)
+        self._last_args = (t, args)
+        return args
 
     def surface(self, p_W: np.ndarray, t: float) -> SurfaceKinematics:
         """Elevation, its rates, the pressure correction and the water velocity at points

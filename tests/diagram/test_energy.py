@@ -10,6 +10,7 @@ force −∇U is the hydrostatic force, so U is exact for still water.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
@@ -55,6 +56,7 @@ def spring_potential(ld, pc, s):
     return U
 
 
+@pytest.mark.slow
 def test_energy_is_conserved_without_dissipation():
     s = make_scenario(
         "effects.drag=false", "contact.damping=0", "contact.friction=0",

@@ -121,6 +121,7 @@ def _hemisphere(n_lat, radius_max, kR, cache):
             c.A_inf[HEAVE, HEAVE] / m)
 
 
+@pytest.mark.slow
 def test_hemisphere_heave_converges_to_hulme(tmp_path):
     """Heave added mass and damping of a floating hemisphere (R = 1 m, deep water) at
     K R = 0.5 ... 3 against Hulme's multipole solution, through the whole request → mesh
@@ -549,6 +550,7 @@ def test_a_solve_without_capytaine_names_the_extra(tmp_path, no_capytaine):
     assert "\n" not in str(e.value)
 
 
+@pytest.mark.slow
 def test_cli_bem_without_capytaine_exits_2_in_one_line(tmp_path):
     """A scenario whose module is not the shipped one needs a solve: without Capytaine
     (blocked in the child interpreter) the command exits 2 with one line naming the
@@ -564,6 +566,7 @@ def test_cli_bem_without_capytaine_exits_2_in_one_line(tmp_path):
     assert len(lines) == 1 and "drake-launch[bem]" in lines[0], p.stderr
 
 
+@pytest.mark.slow
 def test_cli_bem_prints_the_shipped_files_and_the_table(tmp_path):
     p = subprocess.run([sys.executable, "-m", "drake_launch.cli", "bem", str(SCENARIO1),
                         "--no-progress"], capture_output=True, text=True,

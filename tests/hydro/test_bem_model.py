@@ -109,6 +109,7 @@ def decays():
     return s, heave, pitch
 
 
+@pytest.mark.slow
 def test_free_decay_against_the_frequency_domain_solution(decays):
     """The time-domain model (A∞ + the fitted memory, `radiation.py`, through the Diagram's
     exact solve) against the frequency-domain free decay of the same Capytaine
@@ -151,6 +152,7 @@ def damped_oscillation_fit(t, y, zeta0, w0):
     return p[1]
 
 
+@pytest.mark.slow
 def test_free_decay_against_the_single_dof_estimates(decays):
     """The issue's frequency-domain estimates of one uncoupled dof: ω_n from
     ω²(M + A(ω)) = C and ζ = B(ω_n) / (2 ω_n (M + A(ω_n))) (`natural_frequency`).
@@ -233,6 +235,7 @@ def test_radiation_fit_of_the_shipped_coefficients(hull):
     assert check_passivity(fit).passive
 
 
+@pytest.mark.slow
 def test_a_bem_launch_comes_to_rest_after_it_leaves_the_ramp():
     """Scenario 1 with the BEM model: the radiation memory takes the motion out of the
     water; 30 s after the last ramp contact the module's heave speed is below 0.01 m/s
@@ -253,6 +256,7 @@ def test_a_bem_launch_comes_to_rest_after_it_leaves_the_ramp():
             assert vz.max() > limit
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("omega", [0.8, 1.6, 2.4])
 def test_heave_rao_in_regular_head_waves_against_capytaine(omega):
     """The free module (BEM model: Froude–Krylov and hydrostatics from the panels,

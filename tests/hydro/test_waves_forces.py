@@ -13,6 +13,7 @@ from drake_launch.sim.run import run_launch
 from tests.conftest import fit_sinusoid, make_scenario
 
 
+@pytest.mark.slow
 def test_small_light_body_follows_a_long_wave():
     T, H = 12.0, 1.0  # λ = 225 m against a 2 m body; heave period ~0.8 s
     s = make_scenario(

@@ -123,6 +123,7 @@ def test_uses_public_names_only(path):
                         assert hasattr(mod, alias.name), f"{where}: {module}.{alias.name}?"
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(TIMEOUT + 120)
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=ids)
 def test_runs_top_to_bottom(path, tmp_path, monkeypatch):

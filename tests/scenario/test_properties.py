@@ -15,6 +15,7 @@ import math
 import typing
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
@@ -126,6 +127,7 @@ def _nested(dotted: str, value) -> dict:
     return out
 
 
+@pytest.mark.slow
 @settings(max_examples=250, **SETTINGS)
 @given(doc=st.dictionaries(st.one_of(st.sampled_from(NAMES), st.text(max_size=8)), values,
                            max_size=6))
@@ -315,6 +317,7 @@ def test_elevation_record_reader(text, tmp_path):
         _one_line_error(exc)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, **SETTINGS)
 @given(text=st.one_of(_csv(RAO_COLS), _rao_grid()))
 def test_rao_table_reader(text, tmp_path):

@@ -30,6 +30,7 @@ def test_free_ship_floats_at_the_hinge_height():
     assert r.stats["num_steps"] > 0
 
 
+@pytest.mark.slow
 def test_free_ship_heaves_with_a_long_wave():
     T, H = 30.0, 1.0  # λ = 1400 m against a 30 m hull: quasi-static heave
     s = free_ship("effects.waves=true", "waves.sea=regular", f"waves.regular.height={H}",

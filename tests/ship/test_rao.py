@@ -55,6 +55,7 @@ def rao_scenario(table, *extra):
         "simulation.duration=30", "simulation.sample_rate=20", *extra)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("speed,T", [(0.0, 9.0), (1.0, 9.5)])
 def test_hinge_follows_the_table_in_head_seas(tmp_path, speed, T):
     table = write_table(tmp_path / "rao.csv")

@@ -33,6 +33,7 @@ def run():
     return s, ld, run_launch(launch=ld)
 
 
+@pytest.mark.slow
 def test_phases_of_a_slide_off_a_high_ramp(run):
     s, ld, r = run
     ph = r.summary["outcomes"]["phases"]

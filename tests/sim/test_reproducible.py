@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from drake_launch.scenario.load import load_scenario
 from drake_launch.sim.run import run_launch
@@ -17,6 +18,7 @@ def test_two_runs_are_identical():
         np.testing.assert_array_equal(a.columns[k], b.columns[k], err_msg=k)
 
 
+@pytest.mark.slow
 def test_rough_sea_same_seed_same_run_other_seed_other_run():
     from tests.conftest import REPO
 

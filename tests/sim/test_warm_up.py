@@ -56,6 +56,7 @@ print(json.dumps({"kernels": len(before), "new": new}))
     # the same, released at once: the slide, leaving the ramp and the water entry
     ["initial.module.release_time=0.05", "simulation.duration=4.0"],
 ])
+@pytest.mark.slow
 def test_no_kernel_is_compiled_inside_the_simulation(overrides):
     out = subprocess.run(
         [sys.executable, "-c", SCRIPT, str(REPO / "scenarios" / "rough_head_seas_hs3.yaml"),

@@ -68,6 +68,7 @@ def damped_fit(t, y, T_guess, zeta_guess):
     return 2 * math.pi / p[1], p[2]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("station", [None, 0.5])
 def test_linearised_pitch_matches_a_small_amplitude_simulation(station):
     # A hinge damper gives the pitch mode a damping ratio worth comparing (~0.1); drag and
@@ -114,6 +115,7 @@ def test_central_difference_agrees_with_drakes_linearize():
     assert linearize(d, ctx).method == "autodiff"
 
 
+@pytest.mark.slow
 def test_stability_map_on_a_dask_cluster():
     s = make_scenario()
     rows = stability_map(s, [7.0, 25.0], [None], [52.26], workers=2)
@@ -125,6 +127,7 @@ def test_stability_map_on_a_dask_cluster():
     assert by_h[25.0]["equilibrium_angle_deg"] > 36.0
 
 
+@pytest.mark.slow
 def test_cli_stability_report(tmp_path):
     import json
     import subprocess
@@ -159,6 +162,7 @@ def test_hinge_damper_acts_on_the_whole_inertia():
     assert r["pitch_damping_ratio"] == pytest.approx(c / (2 * math.sqrt(K * (I + A))), rel=0.02)
 
 
+@pytest.mark.slow
 def test_pontoon_radiation_damps_the_ramp_pitch_as_the_linearisation_says():
     """With the BEM pontoon the linearisation includes the radiation memory's states and
     reports the ramp's pitch mode (the mode that carries a hinge-angle release,

@@ -50,6 +50,7 @@ def swept(tmp_path_factory, local_client):
     return sw, report, df, manifest, d / "out"
 
 
+@pytest.mark.slow
 def test_rows_equal_the_launches_run_one_by_one(swept):
     sw, report, df, manifest, out = swept
     assert report.counts == {"ok": 8} and len(df) == 8

@@ -106,6 +106,7 @@ def part_pids(out: Path) -> set[str]:
     return pids
 
 
+@pytest.mark.slow
 def test_sweep_on_a_real_cluster_survives_a_killed_worker(tmp_path, cluster):
     address, workers = cluster
     path = write_sweep(tmp_path, BODY)

@@ -16,6 +16,7 @@ import signal
 
 import psutil
 import pyarrow.parquet as pq
+import pytest
 
 from drake_launch.cli import main
 from drake_launch.sweep import load_sweep, read_results, run_sweep
@@ -68,6 +69,7 @@ def _all_gone(procs) -> bool:
     return all(_gone(p) for p in procs)
 
 
+@pytest.mark.slow
 def test_interrupted_sweep_resumes_without_loss_or_duplicates(tmp_path, capsys, local_client):
     path = write_sweep(tmp_path, BODY)
     sw = load_sweep(path)

@@ -138,6 +138,7 @@ def _requests(driver) -> list[str]:
     return urls
 
 
+@pytest.mark.slow
 def test_playback_html_shows_the_module_moving(recorded_run, tmp_path):
     page = recorded_run / "playback.html"
     assert page.is_file()
@@ -170,6 +171,7 @@ def test_playback_html_shows_the_module_moving(recorded_run, tmp_path):
     assert not remote, f"the page loaded {remote[:5]}"
 
 
+@pytest.mark.slow
 def test_play_serves_the_run_live(recorded_run, tmp_path):
     with serving(recorded_run) as url:
         assert url.startswith("http://localhost:")
@@ -185,6 +187,7 @@ def test_play_serves_the_run_live(recorded_run, tmp_path):
         assert orange_mask(img).sum() > MIN_MODULE_PIXELS
 
 
+@pytest.mark.slow
 def test_run_playback_forces_writes_arrows(tmp_path):
     """--playback-forces draws both arrows (magenta contact, green hydrodynamic) into
     playback.html (a 0.5 s run: the module is still on the ramp)."""

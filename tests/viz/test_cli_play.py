@@ -61,6 +61,7 @@ def serving(run_dir, *extra, timeout=90.0):
             proc.communicate()
 
 
+@pytest.mark.slow
 def test_play_without_a_recorded_run_exits_2(tmp_path):
     p = run("play", tmp_path)
     assert p.returncode == 2
@@ -74,6 +75,7 @@ def test_play_with_a_bad_port_exits_2(recorded_run):
     assert p.returncode == 2 and "port 80" in p.stderr and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("host", ["999.0.0.1"])
 def test_run_with_an_unusable_meshcat_host_exits_2_before_simulating(tmp_path, host):
     t0 = time.monotonic()
