@@ -1,6 +1,6 @@
 # The paper's scenario no. 1: launching in still water.
 # Keys not given here take the defaults of drake_launch/scenario/schema.py, which are the
-# paper's tables (module length 12.3 m, see NOTES.md) and justified choices where the
+# paper's tables (module length 12.3 m, see docs/paper_data.md) and justified choices where the
 # paper is silent. `drake-launch show scenarios/scenario1_still_water.yaml` prints them all.
 name: scenario1_still_water
 description: >-

@@ -1,6 +1,6 @@
 """`RampStop`: the ramp's angle limits as a one-sided spring-damper at the hinge.
 
-A continuous MultibodyPlant ignores joint limits (DRAKE_NOTES.md), so the stop at
+A continuous MultibodyPlant ignores joint limits (Drake's multibody_plant.h), so the stop at
 θ_max = 36° (and the horizontal stop at 0°) is a moment about the hinge axis:
 
     τ = −k (θ − θ_max) − c θ̇,  clipped to τ ≤ 0,   for θ > θ_max

@@ -2,7 +2,7 @@
 
 Every numeric key carries its allowed range and unit in the field metadata; `load.py`
 checks them and reports a violation with the file, the dotted key and the range. Defaults
-are the paper's tables (module length 12.3 m, see NOTES.md); where the paper is silent the
+are the paper's tables (module length 12.3 m, docs/paper_data.md); where the paper is silent the
 default is justified in the `doc` beside it. Frames: CONVENTIONS.md.
 """
 
@@ -44,7 +44,7 @@ INTEGRATORS = (
 
 @dataclasses.dataclass
 class Environment:
-    water_density: float = P(1025.0, 900.0, 1100.0, "sea water (NOTES.md draught check)",
+    water_density: float = P(1025.0, 900.0, 1100.0, "sea water (the draught check of docs/paper_data.md)",
                              "kg/m^3")
     gravity: float = P(9.81, 9.7, 9.9, "acceleration of gravity", "m/s^2")
     water_depth: float | None = P(None, 1.0, 1e5,
@@ -56,7 +56,7 @@ class Environment:
 class ModuleConfig:
     present: bool = P(True, doc="false: the ramp and pontoon alone (no module body)")
     length: float = P(12.30, 1.0, 50.0,
-                      "NOTES.md: the table's 6.30 m contradicts Iyy and the draught; 12.30 m",
+                      "docs/paper_data.md: the table's 6.30 m contradicts Iyy and the draught; 12.30 m",
                       "m")
     breadth: float = P(5.65, 0.5, 20.0, "paper, table Module", "m")
     height: float = P(2.50, 0.3, 10.0, "paper, table Module", "m")
@@ -125,7 +125,7 @@ class RampConfig:
     breadth: float = P(5.80, 0.5, 50.0, "paper, table Ramp", "m")
     mass: float = P(22000.0, 0.0, 1e7, "paper, table Ramp", "kg", lo_open=True)
     inertia: list[float] = P([62000.0, 614000.0, 676000.0], 0.0, INF,
-                             "paper, table Ramp (thin plate, NOTES.md)", "kg m^2", length=3,
+                             "paper, table Ramp (a thin plate, docs/paper_data.md)", "kg m^2", length=3,
                              lo_open=True)
     min_angle_deg: float = P(0.0, -90.0, 90.0, "lower stop: horizontal", "deg")
     max_angle_deg: float = P(36.0, -90.0, 90.0, "paper, table Ramp: largest angle 36 deg",
@@ -215,7 +215,7 @@ class ContactConfig:
     damping: float = P(4.0e4, 0.0, 1e12,
                        "c_DAMP per node: damping ratio ~0.16 of one node's share of the "
                        "module's mass (2 zeta sqrt(E m/14))", "N s/m")
-    friction: float = P(0.05, 0.0, 2.0, "rolling friction mu (NOTES.md example value)")
+    friction: float = P(0.05, 0.0, 2.0, "rolling friction mu (the paper's example value)")
     regularisation_speed: float = P(0.01, 1e-6, 1.0,
                                     "v_reg of e_T = V_T/sqrt(|V_T|^2+v_reg^2)", "m/s",
                                     lo_open=True)

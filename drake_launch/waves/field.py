@@ -18,7 +18,7 @@ z' = h (z − ζ)/(h + ζ) (deep water: z' = z − ζ), which maps the instantan
 z' = 0 and the sea bed to itself. The total pressure ρ g (−z) + p_dyn is then exactly zero
 on the surface of every component sum, and nothing grows above the crest as e^{kz} would.
 
-The paper's sign slip in eq. (28) is corrected as in NOTES.md: p_dyn > 0 under a crest.
+The paper's sign slip in eq. (28) is corrected (docs/paper_data.md): p_dyn > 0 under a crest.
 """
 
 from __future__ import annotations

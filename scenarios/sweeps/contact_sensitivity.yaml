@@ -1,5 +1,5 @@
 # Contact-parameter sensitivity of the paper's scenario 1 (still water): the paper leaves
-# the node-contact law's parameters open (NOTES.md: E_spr, s_spr or R_MAX, mu, c_DAMP).
+# the node-contact law's parameters open (docs/paper_data.md: E_spr, s_spr or R_MAX, mu, c_DAMP).
 # How much do the launch's outcomes (peak specific force, peak contact force, the time
 # the module leaves the ramp, the water entry) depend on them? A seeded Monte Carlo set,
 # each parameter over a factor ~2 around the default of drake_launch/scenario/schema.py

@@ -1,4 +1,4 @@
-"""The node force law (paper eqs. 6–9, friction sign of NOTES.md) on single nodes, and the
+"""The node force law (paper eqs. 6–9, friction sign of docs/paper_data.md) on single nodes, and the
 `NodeContact` effect on hand-built arrays."""
 
 from __future__ import annotations

@@ -80,7 +80,7 @@ def test_box_floats_at_the_analytic_draught():
     # The hydrostatics are exact for a box, so the rest draught is the analytic one up to
     # the integrator's tolerance; 0.1 mm is 0.02 % of T.
     assert -np.mean(keel[tail]) == pytest.approx(T, abs=1e-4)
-    assert T == pytest.approx(0.612, abs=1e-3)  # NOTES.md
+    assert T == pytest.approx(0.612, abs=1e-3)  # docs/paper_data.md
 
 
 def test_box_heels_as_its_metacentric_height_says():

@@ -55,7 +55,7 @@ def test_plant_structure_and_ramp_angle_sign():
     pc = ld.plant_context(ctx)
     X_WR = plant.EvalBodyPoseInWorld(pc, ld.bodies["ramp"])
     end = X_WR.multiply([18.3, 0.0, 0.0])
-    # 26 deg, free end down: 7.0 - 18.3 sin 26 = -1.02 m (NOTES.md).
+    # 26 deg, free end down: 7.0 - 18.3 sin 26 = -1.02 m (docs/paper_data.md).
     assert end[2] == pytest.approx(7.0 - 18.3 * math.sin(math.radians(26)), abs=1e-9)
     assert end[0] == pytest.approx(18.3 * math.cos(math.radians(26)), abs=1e-9)
 

@@ -15,7 +15,7 @@ def test_scenario1_is_the_papers():
     s = load_scenario(SCENARIO1)
     assert s.ship.hinge_height == 7.0
     assert s.initial.ramp_angle_deg == 26.0
-    assert s.module.length == 12.30  # NOTES.md, not the table's 6.30
+    assert s.module.length == 12.30  # docs/paper_data.md, not the table's 6.30
     assert s.module.mass == 43626.0
     assert s.module.inertia == [125000.0, 334000.0, 334000.0]
     assert (s.pontoon.length, s.pontoon.breadth, s.pontoon.height) == (6.7, 6.5, 1.2)
