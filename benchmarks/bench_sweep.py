@@ -107,7 +107,7 @@ def main():
                   f"{r['driver_ms']:.1f} ms per launch; "
                   f"{r['load']})")
         print(f"speed-up 2 vs 1 worker: {rows[1]['per_min'] / rows[0]['per_min']:.2f} "
-              "(issue: >= 1.8)")
+              "(target: >= 1.8)")
         # The same ratio per share of a core the launches had: what the sweep machinery
         # gives when each worker has a core (an extrapolation, labelled as such).
         per_core = [r["per_min"] / (r["workers"] * r["core"]) for r in rows]

@@ -1,4 +1,4 @@
-"""Issue 11: the Python API never takes the interpreter down. Bad arguments to
+"""The Python API never takes the interpreter down. Bad arguments to
 `run_launch`, `load_scenario`, `scenario_from_data`, `ramp_stability`, `stability_map`,
 `make_meshcat` and `write_outputs` raise a DrakeLaunchError (ScenarioError for scenario
 values) or ValueError with one line, before anything reaches Drake (a Drake assertion

@@ -1,6 +1,6 @@
-"""Issue 11: every bad input a new user tried ends in one clear line and writes nothing.
+"""Every bad input a new user tried ends in one clear line and writes nothing.
 
-One parametrised table per class of the issue (scenario documents, non-finite numbers,
+One parametrised table per class of input (scenario documents, non-finite numbers,
 names and strings, overrides, tables and records, hull meshes, command-line flags, output
 folders, the run's budget). Each case asserts the exit status, that stderr is one line
 without a traceback, what the line names (the file or flag, the key, the value or what is

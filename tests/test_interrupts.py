@@ -1,4 +1,4 @@
-"""Issue 11: SIGINT (Ctrl-C) and SIGTERM stop `drake-launch run` with exit 130 / 143, one
+"""SIGINT (Ctrl-C) and SIGTERM stop `drake-launch run` with exit 130 / 143, one
 line and no traceback, and leave the output folder as it was (the previous run's complete
 set, or nothing) with no temporary file or folder, both during the simulation and while
 the outputs are being written.

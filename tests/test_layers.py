@@ -29,7 +29,7 @@ LAYERS = {
     "output": 8, "stability": 8, "viz": 8, "sweep": 8,
     "cli": 9, "__init__": 9,
 }
-#: Imports allowed to run back up, with the reason (the issue allows at most two).
+#: Imports allowed to run back up, with the reason (at most two).
 ALLOWED_UPWARD: dict[tuple[str, str], str] = {}
 
 

@@ -1,6 +1,6 @@
 """`Hydrostatics`: pressure forces on the wetted panels (paper eq. 3, integrated exactly).
 
-In still water the pressure is p = ρ g d, d the depth below z_W = 0; in waves (issue 4)
+In still water the pressure is p = ρ g d, d the depth below z_W = 0; in waves
 it is the hydrostatic plus the Froude–Krylov (incident-wave) pressure, p = ρ g (−z) +
 p_dyn, evaluated at the corners of the wetted sub-triangles, which are clipped at the
 instantaneous wave surface. Both are integrated with the exact linear rule of `panels.py`.

@@ -4,7 +4,7 @@
 
 in world-frame axes, about the body's centre of mass Bcm (applied there, so that a pure
 rotation about Bcm gets no force). It stands for what the panel model leaves out (wave
-radiation damping of a floating ship, issue 4) and, in tests, brings a floating body to
+radiation damping of a floating ship) and, in tests, brings a floating body to
 rest without shifting where it rests: the damper vanishes at zero velocity.
 """
 

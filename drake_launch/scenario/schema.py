@@ -44,8 +44,8 @@ INTEGRATORS = (
 
 @dataclasses.dataclass
 class Environment:
-    water_density: float = P(1025.0, 900.0, 1100.0, "sea water (the draught check of docs/paper_data.md)",
-                             "kg/m^3")
+    water_density: float = P(1025.0, 900.0, 1100.0,
+                             "sea water (the draught check of docs/paper_data.md)", "kg/m^3")
     gravity: float = P(9.81, 9.7, 9.9, "acceleration of gravity", "m/s^2")
     water_depth: float | None = P(None, 1.0, 1e5,
                                      "water depth for the wave dispersion; null = deep water",
@@ -56,7 +56,8 @@ class Environment:
 class ModuleConfig:
     present: bool = P(True, doc="false: the ramp and pontoon alone (no module body)")
     length: float = P(12.30, 1.0, 50.0,
-                      "docs/paper_data.md: the table's 6.30 m contradicts Iyy and the draught; 12.30 m",
+                      "the table's 6.30 m contradicts Iyy and the draught: 12.30 m "
+                      "(docs/paper_data.md)",
                       "m")
     breadth: float = P(5.65, 0.5, 20.0, "paper, table Module", "m")
     height: float = P(2.50, 0.3, 10.0, "paper, table Module", "m")
@@ -125,8 +126,8 @@ class RampConfig:
     breadth: float = P(5.80, 0.5, 50.0, "paper, table Ramp", "m")
     mass: float = P(22000.0, 0.0, 1e7, "paper, table Ramp", "kg", lo_open=True)
     inertia: list[float] = P([62000.0, 614000.0, 676000.0], 0.0, INF,
-                             "paper, table Ramp (a thin plate, docs/paper_data.md)", "kg m^2", length=3,
-                             lo_open=True)
+                             "paper, table Ramp (a thin plate, docs/paper_data.md)", "kg m^2",
+                             length=3, lo_open=True)
     min_angle_deg: float = P(0.0, -90.0, 90.0, "lower stop: horizontal", "deg")
     max_angle_deg: float = P(36.0, -90.0, 90.0, "paper, table Ramp: largest angle 36 deg",
                              "deg")
@@ -481,7 +482,7 @@ class OutcomesConfig:
 class Scenario:
     name: str = P("scenario", doc="label used in outputs")
     description: str = P("", doc="free text")
-    seed: int = P(0, 0, 2**32 - 1, "random seed (wave phases from issue 4)")
+    seed: int = P(0, 0, 2**32 - 1, "random seed (the wave phases)")
     environment: Environment = S(Environment)
     module: ModuleConfig = S(ModuleConfig)
     pontoon: PontoonConfig = S(PontoonConfig)

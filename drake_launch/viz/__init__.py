@@ -1,4 +1,4 @@
-"""Meshcat playback of a launch (issue 5).
+"""Meshcat playback of a launch.
 
 What lives here:
 

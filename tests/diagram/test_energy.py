@@ -61,7 +61,7 @@ def test_energy_is_conserved_without_dissipation():
     s = make_scenario(
         "effects.drag=false", "contact.damping=0", "contact.friction=0",
         # Slamming dissipates and a wetted-area-scaled added mass is not conservative:
-        # both belong to issue 3's tests, not to this one.
+        # both belong to the contact tests, not to this one.
         "effects.added_mass=false", "effects.slamming=false",
         "ramp.stop_damping=0", "initial.module.station=0.3", "simulation.duration=1.5",
         "simulation.integrator=runge_kutta5", "simulation.accuracy=1e-8",

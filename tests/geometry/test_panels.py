@@ -2,7 +2,7 @@
 
 Reference: trimesh slices the same hull at z = 0 with a capped section and integrates its
 volume and centroid by the divergence theorem; nothing of our clipping is used there.
-Tolerances (issue 2): buoyancy within 1e-6 relative, centre of buoyancy within 1 mm, at
+Tolerances: buoyancy within 1e-6 relative, centre of buoyancy within 1 mm, at
 any heel and trim, at the default mesh. Our integration is exact, so the observed error
 is round-off (~1e-14); the bounds are the specification's.
 """

@@ -588,10 +588,10 @@ def test_cli_bem_prints_the_shipped_files_and_the_table(tmp_path):
 def test_module_heave_natural_frequency_from_the_shipped_data():
     """ω_n from ω² (M + A33(ω)) = C33, C33 = ρ g L B (the waterplane of the 12.3 x 5.65 m
     box; `heave_pitch_stiffness` gives it from the exact hydrostatics), damping ratio
-    ζ = B33 / (2 ω_n (M + A33)). Issue 10 quotes, from a Capytaine solve of the same box
+    ζ = B33 / (2 ω_n (M + A33)). A Capytaine solve of the same box
     without a lid: A33 ≈ 1.24e5 kg, T ≈ 3.08 s, ζ ≈ 0.2. Measured with the lid and the
     shipped mesh: see the asserted values (periods within 2 %, A33 within 3 %, ζ within
-    10 % of the issue's, which had a coarser 504-panel mesh)."""
+    10 % of that solve's, which had a coarser 504-panel mesh)."""
     s, reqs = _default_requests()
     c = bem_coefficients(reqs["module"])
     C33 = RHO * G * s.module.length * s.module.breadth

@@ -1,4 +1,4 @@
-"""The `bem` hydrodynamic model in the Diagram (issue 10) against results our time-domain
+"""The `bem` hydrodynamic model in the Diagram against results our time-domain
 code did not produce: the free decay of the module box against the free decay computed in
 the frequency domain from Capytaine's A(ω) and B(ω) directly, and against the single-dof
 estimates ω²(M + A(ω)) = C, ζ = B/(2ω(M + A)) (its damping ratio identified by a
@@ -116,7 +116,7 @@ def test_free_decay_against_the_frequency_domain_solution(decays):
     coefficients, in surge, heave and pitch together: the motions within 2 % of the
     release amplitude (the fit is within 5 % of K(iω) in L2, the response averages it;
     observed 0.8 % heave, 0.7 % pitch); their periods within 3 % and damping ratios within
-    15 % of each other (issue 10)."""
+    15 % of each other."""
     s, heave, pitch = decays
     req, c = coefficients(s)
     m = s.module
@@ -239,7 +239,7 @@ def test_radiation_fit_of_the_shipped_coefficients(hull):
 def test_a_bem_launch_comes_to_rest_after_it_leaves_the_ramp():
     """Scenario 1 with the BEM model: the radiation memory takes the motion out of the
     water; 30 s after the last ramp contact the module's heave speed is below 0.01 m/s
-    (issue 10; observed 2e-6 m/s). The paper model, with no radiation damping, still
+    (observed 2e-6 m/s). The paper model, with no radiation damping, still
     heaves at ~0.2 m/s then: the test can tell them apart."""
     from drake_launch.scenario.load import load_scenario
     from tests.conftest import REPO
@@ -263,7 +263,7 @@ def test_heave_rao_in_regular_head_waves_against_capytaine(omega):
     diffraction from BEM, radiation memory) in a regular wave of 5 cm amplitude running
     along its length: its steady heave amplitude per metre of wave against Capytaine's own
     RAO (`capytaine.post_pro.rao` of the shipped dataset, with Capytaine's hydrostatic
-    stiffness and the module's rigid inertia), within 10 % (issue 10; observed 0.05 %,
+    stiffness and the module's rigid inertia), within 10 % (observed 0.05 %,
     1.1 %, 2.0 %), and its phase within 10° (the wave's phase at the module's mean
     position). At 2.4 rad/s the Froude–Krylov and diffraction forces nearly cancel (the RAO
     is 0.16): the memory fit's few per cent of error on K moves the small difference's

@@ -1,4 +1,4 @@
-"""The Kirchhoff/Munk terms of the added mass (`hydrodynamics.kirchhoff_munk`), issue 10
+"""The Kirchhoff/Munk terms of the added mass (`hydrodynamics.kirchhoff_munk`)
 item 5: against the Munk moment of a body in steady translation at an incidence, and
 against the conservation of ½ Vᵀ (M + A) V of a body coasting in ideal fluid.
 

@@ -107,7 +107,7 @@ def test_off_switches_give_the_foundation_model_exactly():
     """Added mass and slamming off: the Diagram has none of their effects, and scenario 1
     gives the foundation model's timeseries to the last printed digit.
 
-    tests/data/foundation_scenario1_3s.csv was written by the issue-2 model (hydrostatics,
+    tests/data/foundation_scenario1_3s.csv was written by the first model (hydrostatics,
     drag, contact, stop) once the output was recorded at the integrator's steps; any change
     to what the foundation computes shows up here."""
     s = load_scenario(SCENARIO1, ["simulation.duration=3.0", "simulation.sample_rate=50",

@@ -1,4 +1,4 @@
-"""The paper model's slamming force on a wedge (issue 10): a user hull, a 20° deadrise V
+"""The paper model's slamming force on a wedge: a user hull, a 20° deadrise V
 prism, entering calm water at constant speed, against the momentum theories of water
 entry for that wedge (von Kármán 1929, Wagner 1932).
 

@@ -1,4 +1,4 @@
-"""Added mass and slamming where the hull is wetted (issue 10, item 4): the wetted area's
+"""Added mass and slamming where the hull is wetted: the wetted area's
 growth face by face against closed forms, the slamming force's line of action through
 where the area grows, and the added mass carried with the wetted part (its heave–pitch
 coupling follows the wetted end, as strip theory at the actual pose says)."""

@@ -24,7 +24,7 @@ from traitlets import default
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK_DIR = REPO / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
-TIMEOUT = 180.0  # s, per notebook (the "under three minutes")
+TIMEOUT = 180.0  # s, per notebook (a walk-through runs in under three minutes)
 
 ids = [p.name for p in NOTEBOOKS]
 

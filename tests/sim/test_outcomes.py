@@ -1,4 +1,4 @@
-"""The launch outcomes (summary.json "outcomes", issue 12) against hand calculations: a
+"""The launch outcomes (summary.json "outcomes") against hand calculations: a
 module sliding down a locked ramp high above the water passes the ramp's end at the time
 of uniform acceleration g (sin θ − μ cos θ), falls freely after its last contact and
 enters the water when ballistic flight says; the clearance to the ramp's end edge against

@@ -1,4 +1,4 @@
-"""No kernel is compiled or loaded inside the timed simulation (issue 13: the compilation
+"""No kernel is compiled or loaded inside the timed simulation (the compilation
 is its own announced step, excluded from the simulated/wall ratio).
 
 Checked in a fresh interpreter, where no other test has loaded a kernel: every numba

@@ -167,7 +167,7 @@ def test_pontoon_radiation_damps_the_ramp_pitch_as_the_linearisation_says():
     """With the BEM pontoon the linearisation includes the radiation memory's states and
     reports the ramp's pitch mode (the mode that carries a hinge-angle release,
     `study.pitch_mode`) with its physical damping ratio: against a small-amplitude
-    nonlinear free decay of the same Diagram within 10 % (issue 10), the period within
+    nonlinear free decay of the same Diagram within 10 %, the period within
     2 %. The paper model has no radiation: its ratio is ~1e-6."""
     s = make_scenario("module.hydrodynamic_model=bem", "pontoon.hydrodynamic_model=bem")
     r = ramp_stability(s, None)
