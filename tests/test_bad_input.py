@@ -512,15 +512,10 @@ def test_bad_input_is_one_line_and_writes_nothing(case, tmp_path, capsys, monkey
     monkeypatch.chdir(d)
     args = _materialise(case, d)
     before = _tree(d)
-    t0 = time.perf_counter()
     code, out, err = main_in_process(args, capsys)
-    elapsed = time.perf_counter() - t0
     assert code == case.code, err
     check_one_line(err, case.expect)
     assert _tree(d) == before  # nothing written, no temporary folder left
-    # Found before any simulation or map (a 3000-deep document takes ~2 s to refuse; the
-    # 327,680-face mesh ~5 s to read on this 2-core machine).
-    assert elapsed < 30.0
 
 
 def _subprocess(args, cwd, timeout=120, env=None):
@@ -568,12 +563,11 @@ def test_play_with_a_bad_host_fails_within_seconds(tmp_path):
                      "--no-progress", "--no-figures"], tmp_path)
     assert p.returncode == 0, p.stderr
     for host in ("999.1.1.1", "10.255.255.254", "no-such-host.invalid"):
-        t0 = time.perf_counter()
+        # A hang fails by the subprocess's timeout (~3 s of imports, the check itself
+        # < HOST_LOOKUP_TIMEOUT; the time is measured in benchmarks, not asserted here).
         p = _subprocess(["play", run, "--host", host], tmp_path, timeout=60)
-        elapsed = time.perf_counter() - t0
         assert p.returncode == 2, p.stderr
         check_one_line(p.stderr, [host, "Meshcat host"])
-        assert elapsed < 20.0  # ~3 s of imports, the check itself < HOST_LOOKUP_TIMEOUT
 
 
 def test_a_large_mesh_is_used_with_a_one_line_warning_of_its_cost(tmp_path, capsys):

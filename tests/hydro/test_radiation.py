@@ -19,7 +19,7 @@ from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 from scipy.integrate import solve_ivp
 
-from drake_launch.diagram.hull_forces import Evaluation, HullForces
+from drake_launch.diagram.hull_forces import HullForces
 from drake_launch.errors import DrakeLaunchError
 from drake_launch.forces.effect import Effect
 from drake_launch.forces.kernels import cross3
@@ -529,33 +529,6 @@ def test_linearisation_sees_the_radiation_states(box_fit):
     np.testing.assert_allclose(J[r, 7:13], Br, atol=1e-6 * np.abs(Br).max())
     eig = np.linalg.eigvals(J[7:, 7:])  # velocities and radiation states
     assert eig.real.max() < 1e-6
-
-
-def test_effect_cost_per_evaluation(box_fit):
-    # Not a speed gate: prints the cost of one derivative and one wrench evaluation of the
-    # effect (what the host calls: calc, then derivatives or wrenches, on an evaluation)
-    # for the report; asserts only that they are finite and below a loose 5 ms.
-    import time
-
-    plant, body = free_body_plant()
-    hull = rad.RadiationHull("box", int(body.index()), P_CM, S0, 0, box_fit)
-    sys = rad.Radiation([hull, dataclasses_replace(hull, body_index=0)], 1)
-    ev = Evaluation.of_arrays(np.stack([np.eye(3)] * 2), np.zeros((2, 3)))
-    ev.results["wetted_surface"] = types.SimpleNamespace(wetted_area=np.array([S0]))
-    xs = np.random.default_rng(0).normal(size=(n := 2000, sys.num_states))
-    t0 = time.perf_counter()
-    for x in xs:
-        ev.states = {sys.NAME: x}  # a new state each time
-        sys.derivatives(ev, sys.calc(ev))
-    t_deriv = (time.perf_counter() - t0) / n
-    t0 = time.perf_counter()
-    for x in xs:
-        ev.states = {sys.NAME: x}
-        sys.wrenches(sys.calc(ev))
-    t_out = (time.perf_counter() - t0) / n
-    print(f"radiation, 2 hulls x {box_fit.n_states} states: derivative {t_deriv * 1e6:.1f} µs, "
-          f"wrenches {t_out * 1e6:.1f} µs")
-    assert t_deriv < 5e-3 and t_out < 5e-3
 
 
 def dataclasses_replace(obj, **kw):

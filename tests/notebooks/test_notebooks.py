@@ -136,5 +136,4 @@ def test_runs_top_to_bottom(path, tmp_path, monkeypatch):
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
               if o.output_type == "error"]
     assert not errors, f"{path.name}: {errors[0].ename}: {errors[0].evalue}"
-    print(f"{path.name}: {elapsed:.1f} s")
-    assert elapsed < TIMEOUT, f"{path.name} took {elapsed:.0f} s (limit {TIMEOUT:.0f} s)"
+    print(f"{path.name}: {elapsed:.1f} s")  # the time bound is pytest-timeout's

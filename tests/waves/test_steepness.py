@@ -197,12 +197,27 @@ def test_a_bem_launch_in_short_waves_warns_that_they_lie_beyond_its_data():
 def test_a_sweep_driver_leaves_a_breaking_wave_to_the_launch_s_own_row():
     """The once-per-sweep steepness warning must not stop the sweep at a launch whose wave
     cannot exist: the worker's check makes that launch's 'bad input' row."""
+    import warnings
+
+    from drake_launch.diagram.inputs import SeaStateWarning
     from drake_launch.sweep.run import _warn_steep_seas
 
     class Launch:
         launch_id = "x"
 
-    _warn_steep_seas([(Launch, _regular(0.5, 0.6))])  # raises nothing
+    class Steep:
+        launch_id = "y"
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any warning or error fails the test
+        assert _warn_steep_seas([(Launch, _regular(0.5, 0.6))]) is None
+    # The positive control: a sea steeper than observed (Hs/λp = 6 / 39.0 = 0.15 > 1/15)
+    # beside the breaking wave is warned of once, counting only itself.
+    steep = make_scenario("effects.waves=true", "waves.sea=spectrum", "waves.spectrum.hs=6",
+                          "waves.spectrum.tp=5")
+    with pytest.warns(SeaStateWarning, match="1 of 2 launches") as caught:
+        _warn_steep_seas([(Launch, _regular(0.5, 0.6)), (Steep, steep)])
+    assert len([w for w in caught if w.category is SeaStateWarning]) == 1
 
 
 def test_a_spread_spectrum_s_components_round_to_whole_frequencies_with_a_warning():
