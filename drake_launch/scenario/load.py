@@ -30,12 +30,10 @@ from __future__ import annotations
 
 import collections
 import dataclasses
-import functools
 import math
 import numbers
 import re
 import reprlib
-import types
 import typing
 from pathlib import Path
 
@@ -46,6 +44,11 @@ from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 from drake_launch.errors import ScenarioError
 from drake_launch.occupants.assess import validate_occupants
 from drake_launch.scenario import mass
+from drake_launch.scenario.keys import KEY as _KEY
+from drake_launch.scenario.keys import as_number as _as_number
+from drake_launch.scenario.keys import field_kind as _field_kind
+from drake_launch.scenario.keys import field_meta, set_path
+from drake_launch.scenario.keys import hints as _hints
 from drake_launch.scenario.schema import Scenario
 
 #: Largest scenario file [bytes]: one with every key and comments is about 12 kB.
@@ -65,7 +68,6 @@ MAX_NAME_CHARS = 100
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")  # control characters but \t and \n
-_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
 _repr = reprlib.Repr()
 _repr.maxstring = 60
@@ -279,51 +281,11 @@ def read_yaml_file(path: Path, kind: str = "scenario"):
 # --------------------------------------------------------------------------- schema
 
 
-def _field_kind(tp):
-    """(kind, optional, element type) with kind one of 'bool', 'int', 'float', 'str',
-    'list', 'section', 'any' (a type this checker does not know: numbers inside are still
-    checked to be finite)."""
-    optional = False
-    origin = typing.get_origin(tp)
-    if origin in (typing.Union, types.UnionType):
-        args = [a for a in typing.get_args(tp) if a is not type(None)]
-        optional = len(args) < len(typing.get_args(tp))
-        if len(args) != 1:
-            return "any", optional, None
-        tp = args[0]
-        origin = typing.get_origin(tp)
-    if origin is list:
-        args = typing.get_args(tp)
-        return "list", optional, (args[0] if args else float)
-    if dataclasses.is_dataclass(tp):
-        return "section", optional, tp
-    kind = {bool: "bool", int: "int", float: "float", str: "str"}.get(tp, "any")
-    return kind, optional, None
-
-
-@functools.cache
-@typing.no_type_check
-def _hints(cls):
-    # Resolved once per dataclass: the run-time checks of a scenario (every run_launch,
-    # every sweep launch) walk the same classes again and again.
-    return typing.get_type_hints(cls)
-
-
 def _describe_range(meta) -> str:
     lo, hi = meta.get("range", (-math.inf, math.inf))
     unit = f" {meta['unit']}" if meta.get("unit") else ""
     left = "(" if meta.get("lo_open") else "["
     return f"{left}{lo:g}, {hi:g}]{unit}"
-
-
-def _as_number(value):
-    """YAML 1.1 reads exponent floats without a dot ('1e-3') as strings: accept them."""
-    if isinstance(value, str):
-        try:
-            return float(value)
-        except ValueError:
-            return value
-    return value
 
 
 def check_run_name(value: str, key: str, source: str, folder: str = "runs/<name>") -> None:
@@ -481,22 +443,6 @@ def _clean(data, cls, prefix: str, source: str) -> dict:
     return out
 
 
-def field_meta(dotted: str, cls=Scenario) -> tuple[str, typing.Any, dict]:
-    """(kind, element type, metadata) of the schema field at the dotted key."""
-    parts = dotted.split(".")
-    for i, name in enumerate(parts):
-        fields = {f.name: f for f in dataclasses.fields(cls)}
-        if name not in fields:
-            raise KeyError(dotted)
-        kind, _, elem = _field_kind(_hints(cls)[name])
-        if i == len(parts) - 1:
-            return kind, elem, fields[name].metadata
-        if kind != "section":
-            raise KeyError(dotted)
-        cls = elem
-    raise KeyError(dotted)
-
-
 def check_key_value(dotted: str, value, source: str):
     """``value`` checked (and normalised) against the schema of the scenario key
     ``dotted``, e.g. a command-line flag standing for ship.hinge_height: the same type,
@@ -648,23 +594,13 @@ def _check_bodies(s: Scenario, source: str) -> None:
 
 
 def _set_path(data: dict, dotted: str, value, source: str):
-    parts = dotted.split(".")
-    node = data
-    for p in parts[:-1]:
-        child = node.get(p)
-        if child is None:
-            child = {}
-            node[p] = child
-        if not isinstance(child, dict):
-            raise ScenarioError(source, dotted, f"'{p}' is not a section")
-        node = child
-    old = node.get(parts[-1])
-    if isinstance(value, dict) and isinstance(old, dict):
-        # A section's value is merged over what the file gives it, key by key (as `--set
-        # module.mass=...` would), not a replacement that resets its other keys.
-        node[parts[-1]] = _merged(old, value)
-    else:
-        node[parts[-1]] = value
+    """An override's value at its key: a section's value is merged over what the file
+    gives it, key by key (as `--set module.mass=...` would), not a replacement that resets
+    its other keys; a value on the way that is not a section is refused."""
+    def refuse(p):
+        raise ScenarioError(source, dotted, f"'{p}' is not a section")
+
+    set_path(data, dotted, value, merge=_merged, not_a_section=refuse)
 
 
 def _merged(base: dict, over: dict) -> dict:

@@ -60,8 +60,8 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load_typed
 
 from drake_launch.errors import ScenarioError
+from drake_launch.scenario.keys import as_number, set_path, walk
 from drake_launch.scenario.load import (
-    _field_kind,
     check_raw,
     check_run_name,
     check_string,
@@ -196,21 +196,19 @@ def key_info(key: str, source: str, where: str = "") -> KeyInfo:
                             "a scenario key is a dotted path, optionally with a list index, "
                             "e.g. waves.spectrum.hs or module.center_of_mass[0]")
     path, index = m.group(1), m.group(2)
-    cls = Scenario
     parts = path.split(".")
-    for i, part in enumerate(parts):
-        fields = {f.name: f for f in dataclasses.fields(cls)}
-        if part not in fields:
+    for step in walk(path):
+        i, fields, kind = step.i, step.fields, step.kind
+        if kind is None:
             here = ".".join(parts[:i])
             raise ScenarioError(source, f"{where}{key}",
                                 f"unknown scenario key{' in ' + here if here else ''}; "
                                 f"allowed here: {', '.join(fields)}")
-        kind, optional, _ = _field_kind(typing.get_type_hints(cls)[part])
+        optional = step.optional
         if i < len(parts) - 1:
             if kind != "section":
                 raise ScenarioError(source, f"{where}{key}",
                                     f"'{'.'.join(parts[:i + 1])}' is a value, not a section")
-            cls = typing.get_type_hints(cls)[part]
         elif kind == "section":
             raise ScenarioError(source, f"{where}{key}",
                                 "is a section: sweep one of its keys")
@@ -226,28 +224,18 @@ def key_info(key: str, source: str, where: str = "") -> KeyInfo:
                    meta)
 
 
-def _number(v):
-    """A YAML 1.1 exponent float without a dot or sign ('1e6') is read as a string."""
-    if isinstance(v, str):
-        try:
-            return float(v)
-        except ValueError:
-            return v
-    return v
-
-
 def _coerce(info: KeyInfo, v):
     """The value in the key's type (float keys hold floats, int keys ints); anything
     else is left for the schema check to refuse."""
     if info.numeric:
-        v = _number(v)
+        v = as_number(v)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             return v
         if info.kind == "int" and float(v).is_integer():
             return int(v)
         return float(v) if info.kind != "int" else v
     if info.kind == "list" and isinstance(v, list):
-        return [_number(x) if not isinstance(x, bool) else x for x in v]
+        return [as_number(x) if not isinstance(x, bool) else x for x in v]
     return v
 
 
@@ -266,17 +254,6 @@ def _get_path(s: Scenario, path: str):
     for p in path.split("."):
         obj = getattr(obj, p)
     return obj
-
-
-def _set_path(data: dict, path: str, value):
-    node = data
-    parts = path.split(".")
-    for p in parts[:-1]:
-        child = node.get(p)
-        if not isinstance(child, dict):
-            child = node[p] = {}
-        node = child
-    node[parts[-1]] = copy.deepcopy(value)
 
 
 def _merge(into: dict, info: KeyInfo, value, base: Scenario):
@@ -369,7 +346,7 @@ class Sweep:
         """
         data = copy.deepcopy(self.base_data)
         for path, value in launch.overrides.items():
-            _set_path(data, path, value)
+            set_path(data, path, copy.deepcopy(value))
         return scenario_from_data(data, source=f"{self.path} (launch {launch.launch_id})",
                                   base_dir=self.base_path.parent)
 
@@ -413,7 +390,7 @@ def _need_mapping(v, src, key, what="a mapping"):
 
 
 def _need_int(v, src, key, lo=None, hi=None):
-    v = _number(v)
+    v = as_number(v)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer():
         raise ScenarioError(src, key, f"expected an integer, got {v!r}")
     v = int(v)
@@ -428,7 +405,7 @@ def _need_numbers(v, src, key, n):
         raise ScenarioError(src, key, f"expected a list of {n} numbers, got {v!r}")
     out = []
     for x in v:
-        x = _number(x)
+        x = as_number(x)
         if isinstance(x, bool) or not isinstance(x, (int, float)) or math.isnan(float(x)):
             raise ScenarioError(src, key, f"expected numbers, got {x!r}")
         out.append(float(x))
@@ -448,7 +425,7 @@ def _need_value(v, src, key):
                             "one value")
     if isinstance(v, list):
         for i, x in enumerate(v):
-            x = _number(x)
+            x = as_number(x)
             if isinstance(x, bool) or not isinstance(x, (int, float)):
                 raise ScenarioError(src, f"{key}[{i}]", "a list value holds numbers only, "
                                     f"got {short_repr(x)}")
@@ -499,7 +476,7 @@ def _normalise(raw, src) -> dict:
                 if set(v) != {"start", "stop", "step"}:
                     raise ScenarioError(src, key, "a range is {start, stop, step}; got keys "
                                         f"{', '.join(map(str, v)) or 'none'}")
-                a, b, c = (_number(v[x]) for x in ("start", "stop", "step"))
+                a, b, c = (as_number(v[x]) for x in ("start", "stop", "step"))
                 for name, x in zip(("start", "stop", "step"), (a, b, c), strict=True):
                     if isinstance(x, bool) or not isinstance(x, (int, float)) \
                             or not math.isfinite(x):
@@ -728,7 +705,7 @@ def load_sweep(path: str | Path) -> Sweep:
         paths[info.path] = info
     data = copy.deepcopy(base_data)
     for path_, value in fixed.items():
-        _set_path(data, path_, value)
+        set_path(data, path_, copy.deepcopy(value))
     base = scenario_from_data(data, source=f"{src} (base scenario with set)",
                               base_dir=base_path.parent)
 
