@@ -1,63 +1,17 @@
 """`AddedMass`: the added mass of eqs. (10)–(13), (18) acting as true inertia.
 
-Each hull k has a 6×6 added mass A0_k (strip theory, `strip_theory.py`, BEM's A∞, or the
-scenario's override) about its body's centre of mass Bcm, in body axes, at its reference
-state (`reference.py`), where its wetted area is S0_k with centroid C0_k.
-
-Where the added mass sits. The water that moves with the hull is the water at its wetted
-part, so the added mass is carried with the wetted area: A0 is held about C0
-(A_C0 = Φ(−r0)ᵀ A0 Φ(−r0), r0 = p_BcmC0), and at any instant placed at the current centroid
-C of the wetted area and scaled by the wetted area (eq. 18):
+Each hull k has a 6×6 added mass A0_k (strip theory, BEM's A∞ or the scenario's override)
+about its body's centre of mass Bcm, in body axes, at its reference state (wetted area S0_k,
+centroid C0_k); it is carried to the current wetted-area centroid C and scaled (eq. 18):
 
     A_k = (S_k / S0_k) Φ(r)ᵀ A_C0 Φ(r),   r = p_BcmC (body axes),
-    Φ(r) = [[I, 0], [−[r]×, I]]   (v_C = v_Bcm + ω × r).
 
-At the reference state this is A0 itself; a module entering bow first carries its added
-mass at the bow, so its heave–pitch coupling follows the wetted end (the paper's eq. 18,
-applied to the level-floating matrix about the centre of mass, would couple heave and
-pitch with the opposite sign there). A dry hull has none.
+and v̇ comes from an exact solve (J_k: Jacobian of Bcm in W, T_k = diag(R_WB, R_WB), β_k the
+velocity terms, eqs. 11, 13), applied to the plant as τ = M v̇ − (τ_g − C v − D v):
 
-(τ_rigid = τ_g + τ_F − C v − D v includes the joints' damping D, which the plant applies
-itself.) Why a system of its own and not a force fed back from the acceleration:
-`SpatialInertia` cannot hold an anisotropic 6×6 added mass, and −A·a from a lagged
-acceleration is unstable once A is comparable to the body's mass. Instead, with the
-plant's mass matrix M(q), bias C(q, v) v, gravity τ_g and the generalized force τ_F of
-every other applied force (the spatial forces of all the other systems, through their
-Jacobians),
-
-    (M + Σ_k J_kᵀ T_k A_k T_kᵀ J_k) v̇ = τ_g + τ_F − C v − Σ_k J_kᵀ T_k β_k
-
-is solved for v̇, and the generalized force τ = M v̇ − (τ_g − C v − D v) is applied to a
-plant that receives no other force (the force systems' wrenches reach it through τ alone,
-`diagram/launch_diagram.py`), so that the rigid plant produces exactly that v̇. (The
-plant's `reaction_forces` output then leaves those loads out: joint loads are to be
-computed from `LaunchDiagram.applied_spatial_forces`.) Here J_k is the spatial-velocity
-Jacobian of Bcm in W, T_k = diag(R_WB, R_WB), V = [ω; v] the body-frame velocity at Bcm, and β the
-velocity terms of the added mass, by `hydrodynamics.kirchhoff_munk`:
-
-- false (default, the paper's eqs. 11 and 13): the added mass acts on the absolute
-  acceleration of Bcm in body axes, with the gyroscopic term of eq. (13):
-  β = A Tᵀ J̇ v + [ω × (A_rr ω); 0] — [(I_yy + A55) − (I_zz + A66)] ω_y ω_z with the rigid
-  part from the plant;
-- true: Kirchhoff's equations of a body in ideal fluid, h = A V,
-  β = A (Tᵀ J̇ v − [0; ω × v]) + [ω × h_r + v × h_t; ω × h_t], which add the Munk moment
-  −v × (A_tt v) of a body moving at an incidence and the couplings the paper's simplified
-  form leaves out (for constant A they conserve the kinetic energy ½ Vᵀ A V).
-
-In waves a paper-model hull's added mass acts on the acceleration relative to the water,
-A (V̇ − U̇_w), U̇_w the water's local acceleration at Bcm (translation only): with the
-Froude–Krylov pressure on the panels this is the long-wave diffraction force, so that a
-small body follows the surface. (A BEM hull's diffraction comes from BEM instead.) The rate
-of change of A is not here: its growth is the slamming force (`slamming.py`); its
-shrinking acts on nothing (paper: "only when the boat bumps into water").
-
-Prescribed motion (the ship in `ship.motion = rao`, or sailing at constant speed): the
-same solve with the ship's six accelerations known. They are the prescription's
-acceleration plus a critically damped correction towards its pose and velocity
-(ω_n = `ship.tracking_frequency`), so that integration error cannot make the ship drift
-off its path; the remaining accelerations solve (M + M_a)_rr v̇_r = rhs_r − (M + M_a)_rs
-v̇_s, and τ = M v̇ − (τ_g − C v − D v) then holds the ship on its path whatever the ramp
-and the module do to it.
+    (M + Σ_k J_kᵀ T_k A_k T_kᵀ J_k) v̇ = τ_g + τ_F − C v − Σ_k J_kᵀ T_k β_k.
+The prescribed ship (RAO or constant speed) is held on its path by the same solve.
+Theory: docs/added_mass.md.
 """
 
 from __future__ import annotations
