@@ -1,49 +1,17 @@
 """The sweep file: its dataclasses, validation, and expansion into launches.
 
-A sweep file is YAML, read into `SweepFile` with `pydrake.common.yaml.yaml_load_typed`
-after a structural check (every problem a `ScenarioError` naming the sweep file and the
-key, as for scenarios)::
+A sweep file is YAML (base `scenario`, optional `name`, fixed `set` overrides, a `grid` or a
+seeded `monte_carlo` set, `seeds`, `output`), read into `SweepFile` with
+`pydrake.common.yaml.yaml_load_typed` after a structural check; every problem is a
+`ScenarioError` naming the sweep file and the key. Keys are scenario keys as dotted paths
+(``module.mass``) or one list element (``module.center_of_mass[0]``); every swept value is
+checked against the scenario schema on load.
 
-    scenario: ../rough_head_seas_hs3.yaml   # the base scenario, relative to this file
-    name: head_seas_hs_tp                   # optional; default: the file's stem
-    set:                                    # fixed overrides, as `--set` takes them
-      simulation.duration: 20.0
-    grid:                                   # key -> list of values, or start/stop/step
-      waves.spectrum.hs: [1.0, 2.0, 3.0, 4.0]
-      waves.spectrum.tp: {start: 6.0, stop: 12.0, step: 2.0}
-    # or, instead of a grid, a seeded Monte Carlo set:
-    monte_carlo:
-      count: 100
-      seed: 7
-      parameters:
-        contact.stiffness: {uniform: [2.5e+6, 2.0e+7]}
-        contact.damping: {log_uniform: [1.0e+4, 1.6e+5]}
-        contact.friction: {normal: [0.05, 0.02]}      # clipped to the key's range
-        waves.spectrum.direction_deg: {choice: [0.0, 30.0, 60.0]}
-    seeds: 3            # wave seeds: a count (base seed, +1, +2) or a list [11, 12, 13]
-    output:
-      keep_timeseries: false                # one Parquet time series per launch
-
-Keys are any scenario keys as dotted paths (``module.mass``), or one element of a list key
-(``module.center_of_mass[0]``; the other elements keep the base scenario's values). File
-paths among the values are relative to the base scenario's folder, as with ``--set``. Every
-swept value (grid values, distribution bounds, each choice) is checked against the
-scenario schema when the file is loaded: a bad key or value is a `ScenarioError` (the
-CLI's exit 2). A combination that only the whole scenario can refuse (e.g. an initial
-ramp angle beyond a swept stop) is found when each launch is resolved with the scenario
-loader, before anything is submitted, and becomes a row with status "bad input".
-
-Launch order: grid keys in file order, the first varying slowest; seeds innermost. Monte
-Carlo: `count` samples drawn with `numpy.random.default_rng(seed)`, one parameter after
-the other in file order (each parameter's `count` values at once), so adding a parameter
-at the end leaves the earlier ones' samples unchanged; each sample crossed with the seeds.
-Integer keys: uniform draws integers lo..hi inclusive, normal is rounded.
-
-A launch's id is the first 16 hex digits of the SHA-256 of its resolved overrides (the
-fixed ones, the swept ones, the seed; canonical JSON; plus the sample number for Monte
-Carlo, so two samples that draw the same values stay two launches). The sweep's hash
-covers the resolved base scenario, the ordered launch ids and `keep_timeseries`: resume
-refuses another one.
+Launch order: grid keys in file order, the first varying slowest, seeds innermost; Monte
+Carlo samples drawn with `numpy.random.default_rng(seed)`, parameter by parameter in file
+order. A launch's id is the first 16 hex digits of the SHA-256 of its resolved overrides;
+the sweep's hash covers the base scenario, the ordered launch ids and `keep_timeseries`.
+Theory: docs/sweeps.md.
 """
 
 import copy

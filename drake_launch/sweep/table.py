@@ -1,47 +1,15 @@
 """The results table of a sweep: row layout, part files, the assembled Parquet table.
 
-A sweep folder holds:
+A sweep folder holds ``sweep.json`` (the manifest) and ``sweep.lock``, ``parts/<launch_id>
+.parquet`` (one single-row file per finished launch, written atomically), optionally
+``timeseries/<launch_id>.parquet``, and ``results.parquet``, assembled from the parts when
+every launch has one (schema metadata ``drake_launch.sweep``: the manifest as JSON).
 
-- ``sweep.json``: the manifest (name, files, sweep hash, parameters, seeds, counts);
-  ``sweep.lock``: the driver's advisory lock (empty).
-- ``parts/<launch_id>.parquet``: one single-row Parquet file per finished launch, written
-  atomically (temporary file + ``os.replace``) by the driver when the launch's result
-  arrives. A part file exists only complete, and a launch has at most one: its name is
-  the launch id, so a rerun (a lost worker's launch run again) replaces it, never adds a
-  second row. The finished launches of an interrupted sweep are exactly its part files.
-- ``timeseries/<launch_id>.parquet`` (with ``output.keep_timeseries``): the launch's
-  timeseries (the columns of ``timeseries.csv``, float64, one row per sample), written
-  before its part file.
-- ``results.parquet``: the table, assembled from the parts when every launch has one
-  (and again on resume), written atomically; its schema metadata ``drake_launch.sweep``
-  holds the manifest as JSON.
-
-Columns, in order:
-
-- ``launch_id`` (string), ``launch_index`` (int64, the launch's position in the sweep),
-  ``status`` ("ok", "diverged", "bad input", "failed"), ``reason`` (string, "" when ok:
-  the divergence's time, body and cause; the scenario loader's message; the exception
-  type and message, or the lost worker), ``seed`` (int64, the scenario's wave seed);
-- the swept parameters, one column each named by the key as written in the sweep file
-  (``waves.spectrum.hs``, ``module.center_of_mass[0]``); a swept list key gives one
-  column per element, ``key[i]``;
-- the outcomes: the run summary (``LaunchResult.summary``) flattened to scalars,
-  nested dicts joined with '.' (``peak_specific_force_g.value_g``), lists split into
-  indexed columns ``name[i]`` (recursively: ``seats[0].ratio``); a None is a null.
-  Whatever the summary holds becomes columns, so new outcomes need no change here. An
-  outcome whose name equals one of the other columns is stored as ``summary.<name>``;
-- ``launch_wall_time_s`` (float64: the whole launch in its worker, Diagram build to
-  summary; the summary's own ``wall_time_s`` is the simulation alone; null when no
-  worker ran it), ``launch_cpu_time_s`` (float64: the CPU time of the launch's thread
-  over the same span; well below the wall time when the worker did not have a core to
-  itself), ``worker`` (string "host:pid", null likewise), ``finished_at``
-  (float64, Unix time when the worker finished, or the row was written),
-  ``timeseries_file`` (string, relative to the sweep folder; null unless kept and ok).
-
-A launch that is not ok has null outcomes. Types are unified over the parts
-(`pyarrow.concat_tables` with permissive promotion: null -> any, int64 -> float64); a
-column null in every row is float64, or dropped when other rows split the same name into
-``name[i]`` / ``name.key`` columns (a None where others have a list or a dict).
+Columns: ``launch_id``, ``launch_index``, ``status``, ``reason``, ``seed``; the swept
+parameters, named by their keys; the run summary flattened to scalars (``a.b``, ``a[i]``);
+``launch_wall_time_s``, ``launch_cpu_time_s``, ``worker``, ``finished_at``,
+``timeseries_file``. Types are unified over the parts with permissive promotion.
+Theory: docs/sweeps.md.
 """
 
 from __future__ import annotations
