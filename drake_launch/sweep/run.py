@@ -1,36 +1,18 @@
 """`run_sweep`: the driver of a sweep on a Dask cluster.
 
-1. Check the output folder (`check_sweep_folder`): absent, empty, or holding only a
-   sweep's files (``sweep.json``, ``sweep.lock``, ``results.parquet``, ``parts/``,
-   ``timeseries/``, a killed writer's temporary file); anything else (a user's file, a
-   run's outputs, a file in its place) is refused before anything is written. One that
-   holds a sweep with finished launches is resumed only when asked and only when its
-   sweep hash is this sweep's (one without any finished launch is started afresh). An
-   advisory lock (``sweep.lock``, `fcntl.flock`) keeps a second driver out of the same
-   folder. ``sweep.json`` is written once the cluster is reached; a call that fails
-   before it has kept a launch (the scheduler cannot be reached, an interrupt) removes
-   what it created (the folder itself, if it made it).
-2. Skip the launches that have a part file (finished before). If any are left, connect
-   to the cluster: a `distributed.LocalCluster` of ``workers`` processes (one thread
-   each, on 127.0.0.1, no dashboard), or an existing scheduler; its workers start
-   importing the simulator while the driver resolves the launches with the scenario
-   loader. A refused combination is written at once as a "bad input" row.
-3. Once all are resolved, submit them (keys ``drake-launch-<launch id>``). Each result
-   is written as its part file as it arrives (`table.write_part`, atomic; the
-   time series first), so an interruption (SIGINT, SIGTERM, a killed driver) loses at
-   most the launches in flight, which a resume runs again. A worker that dies has its
-   tasks rerun by Dask; the part file is named by the launch id, so a rerun cannot add a
-   row. A task that killed `distributed.scheduler.allowed-failures` workers becomes a
-   "failed" row.
+1. Check the output folder (`check_sweep_folder`): absent, empty, or holding only a sweep's
+   files; resume only when asked and the sweep hash matches; an advisory ``sweep.lock``.
+2. Skip the launches that have a part file; connect to a `distributed.LocalCluster` (one
+   thread per worker) or an existing scheduler; resolve the launches with the scenario
+   loader (a refused combination is a "bad input" row at once).
+3. Submit them (keys ``drake-launch-<launch id>``) and write each result as its part file
+   as it arrives (`table.write_part`, atomic), so an interruption loses at most the
+   launches in flight.
 4. Assemble ``results.parquet`` from the parts (atomic).
 
-A tqdm bar shows the launches done (of all, finished before included), the not-ok ones
-and the time left.
-
-An existing cluster's workers must import this package (the same installation, or this
-repository on their PYTHONPATH) and see the scenario's files (hull meshes, RAO tables,
-wave records) at the same absolute paths; start them with one thread each, e.g.
-``dask worker tcp://HOST:PORT --nthreads 1``.
+An existing cluster's workers must import this package and see the scenario's files at the
+same absolute paths (``dask worker tcp://HOST:PORT --nthreads 1``).
+Theory: docs/sweeps.md.
 """
 
 from __future__ import annotations
