@@ -10,8 +10,7 @@
    launches in flight.
 4. Assemble ``results.parquet`` from the parts (atomic).
 
-An existing cluster's workers must import this package and see the scenario's files at the
-same absolute paths (``dask worker tcp://HOST:PORT --nthreads 1``).
+Remote workers must import this package and see the scenario's files at the same paths.
 Theory: docs/sweeps.md.
 """
 
