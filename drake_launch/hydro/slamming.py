@@ -1,40 +1,16 @@
 """`Slamming`: the force of the growth of the added mass (paper eqs. 14–17, 19).
 
-Continuous form. With the added mass as inertia, conservation of momentum of body and
-entrained water, d/dt[(M + m) V] = F + ṁ V_w, reads (M + m) V̇ = F − ṁ (V − V_w): the
-slamming force is
-
-    F_slam = −ṁ (V − V_w)  while ṁ > 0,   0 while ṁ ≤ 0,
-
-and, from the growth of the added moments of inertia, M_slam = −İ ω (eq. 19).
-
-Where the water is entrained. With eq. (18) the added mass grows with the wetted area,
-and the added mass moves with the wetted part (`added_mass.py`: A0 is carried about the
-wetted-area centroid, A_C0 about the reference centroid C0). The water newly entrained
-per unit of new wetted area is A_C0 / S0, at the place where the area grows, and it takes
-the velocity of the hull there. So, per hull,
+With the added mass as inertia, the growth of the added mass gives, per hull, the wrench
 
     [M_slam; F_slam] at G = −(Ṡ⁺ / S0) · A_C0 · [ω; v_G − v_w(G)]     (body axes at G)
 
-with Ṡ⁺ = Σ_f max(Ṡ_f, 0) the growth of the faces' wetted areas (a face drying elsewhere on
-the hull does not cancel a face being wetted: the paper's "only when the boat bumps into
-water", face by face) and G the growth-weighted mean of the faces' cut points
-(`geometry.panels.wetted_area_rates`): the wrench acts where the hull is being wetted,
-e.g. at the bow of a module entering bow first, and is shifted to the body origin for the
-plant. Each direction has its own added mass; A_C0's couplings carry over.
-
-How the paper's discrete form maps onto it: eqs. (14)–(16) give over a step Δt the
-acceleration a = Δm (V_w − V0) / ((M + m + Δm) Δt), and eq. (17) F_slam = M a is the force
-on the body alone. As Δt → 0 this is a = −ṁ (V − V_w)/(M + m), which is exactly the
-acceleration the force above produces on the inertia M + m. Here the force enters the
-equations of motion (where the added-mass system divides it by M + m), so no step size
-appears in the model: the paper's "forces ... calculated in successive time steps" is
-replaced by the exact rates Ṡ_f.
-
-Ṡ_f is the derivative of each face's wetted area (`WettedSurface`, exact clipping) along
-the current motion: the central difference with every hull vertex moved by ±h along its
-rigid-body velocity and its depth below the surface changed by ±h ḋ (ḋ from the vertex
-velocity and the surface's own rates ∂ζ/∂t, ∇ζ), h = 1e-4 s (0.5 mm of travel at 5 m/s).
+(the continuous form of eqs. 14–17, with M_slam = −İ ω of eq. 19), where Ṡ⁺ = Σ_f max(Ṡ_f, 0)
+is the growth of the faces' wetted areas, A_C0 the reference added mass about the
+reference wetted-area centroid, and G the growth-weighted mean of the faces' cut points,
+where the hull is being wetted; the wrench is shifted to the body origin for the plant.
+Ṡ_f is the exact derivative of each face's wetted area along the current motion (a central
+difference, h = 1e-4 s); a shrinking wetted area gives no force.
+Theory: docs/slamming.md.
 """
 
 from __future__ import annotations

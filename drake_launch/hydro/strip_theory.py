@@ -1,47 +1,17 @@
 """Added mass from strip theory with Lewis-form sections (paper: "The added masses of water
 are calculated using the strip theory"; eqs. 11–13 use A11 … A66).
 
-Sections. At a reference pose the immersed hull is cut by vertical planes across its length
-(normal to the horizontal projection of the body's x axis); each section gives its
-waterline beam B, draught T and immersed area S. A Lewis form (Lewis 1929) with the same
-B, T and area coefficient σ = S / (B T) stands for the section: the conformal map
-z = M (ζ + a1/ζ + a3/ζ³) of the unit circle, with (Journée & Massie, *Offshore
-Hydromechanics*, TU Delft 2001, §6.3.4)
+At a reference pose the immersed hull is cut by vertical planes normal to the horizontal
+projection of the body's x axis; each section (beam B, draught T, area S) is replaced by
+the Lewis form z = M (ζ + a1/ζ + a3/ζ³) with the same B, T and σ = S / (B T), whose 2-D
+coefficients per unit length are, e.g. in heave,
 
-    H0 = B / (2T),  c1 = 3 + 4σ/π + (1 − 4σ/π) ((H0 − 1)/(H0 + 1))²,
-    a3 = (−c1 + 3 + √(9 − 2 c1)) / c1,   a1 = (1 + a3)(H0 − 1)/(H0 + 1),
-    M = B / (2 (1 + a1 + a3)).
+    a33 = (ρπ/2) M² [(1 + a1)² + 3 a3²],
 
-2-D coefficients per unit length, each one half of the value of the section doubled about
-the waterline in an unbounded fluid (the image of the free surface; Korotkin, *Added
-Masses of Ship Structures*, Springer 2009, ch. 5):
-
-    heave  a33 = (ρπ/2) M² [(1 + a1)² + 3 a3²]       (φ = 0 on the surface: the
-                                                      impact / high-frequency limit,
-                                                      von Kármán's plate for T → 0)
-    sway   a22 = (ρπ/2) M² [(1 − a1)² + 3 a3²]       (rigid-lid, zero-frequency image)
-    roll   a44 = ρπ M⁴ [a1² (1 + a3)² + 2 a3²]        (about the waterline centre)
-
-The roll value follows from the double body's rotational kinetic energy,
-(ρπ/2) Ω² Σ n B_n² with the map's Laurent coefficients (checked: a flat plate of half
-width c gives πρc⁴/16, half of πρc⁴/8). Checks in the tests: a semicircle of radius R has
-a33 = ρπR²/2 exactly, an ellipse ρπb²/2, a flat plate of half-width b ρπb²/2.
-
-Strips to 6×6. With x measured along the strips from the reference point P, strip centres
-at (x_k, y_k, z_k) and width Δx (ω × r gives the strip velocities):
-
-    A33 = Σ a33 Δx,  A35 = −Σ a33 x Δx,  A55 = Σ a33 x² Δx,
-    A22 = Σ a22 Δx,  A26 = Σ a22 x Δx,   A66 = Σ a22 x² Δx,
-    A24 = −Σ a22 z_s Δx,  A46 = −Σ a22 z_s x Δx,
-    A44 = Σ (a44 + a22 z_s² + a33 y²) Δx,
-
-with z_s the height above P of the sway centre of pressure, taken at half the section's
-draught, and y the lateral offset of the section's waterline centre (0 for a symmetric
-hull).
-
-Surge (A11) has no transverse strips; it is the same Lewis rule applied to strips along
-the other horizontal axis (sections normal to y, motion along x) — the usual engineering
-extension, stated here because strip theory proper gives no surge added mass.
+and the strips sum to the 6×6 matrix about the reference point P (x along the strips from
+P: A33 = Σ a33 Δx, A35 = −Σ a33 x Δx, A55 = Σ a33 x² Δx, …). Surge (A11) applies the same
+rule to strips along the other horizontal axis.
+Theory: docs/strip_theory.md.
 """
 
 from __future__ import annotations
