@@ -1,28 +1,17 @@
 """Node-on-patch contact: the data and the vectorised force law (paper eqs. 6–9).
 
-A *node set* is a set of points fixed to one body (the module's bearing nodes, or the
-ramp's end edge). A *patch* is a rectangle fixed to another body: the plane z_P = 0 of its
-frame P, with z_P its outward normal, limited to x_lo ≤ x_P ≤ x_hi, y_lo ≤ y_P ≤ y_hi. A
-node is in contact when it lies inside the rectangle's extent and below its plane by
-0 < Δs < depth_limit (deeper nodes are past the patch, not in it).
+A node set is points fixed to one body; a patch is a rectangle z_P = 0 of a frame P fixed
+to another body (z_P its outward normal). A node inside the rectangle, below the plane by
+0 < Δs < depth_limit, is in contact, and gets (all vectors in W)
 
-Force on the node's body, at the node, for a node in contact (all vectors in W):
+    R_N = min(E_spr Δs, R_MAX)                       (eq. 6)
+    N   = max(0, R_N − c_DAMP v_n)                   (eq. 9)
+    F_T = −μ N V_T / sqrt(|V_T|² + v_reg²)           (eqs. 7–8, sign: docs/paper_data.md)
+    f   = N n + F_T
 
-    R_N  = min(E_spr Δs, R_MAX)                                  (eq. 6, capped spring)
-    N    = max(0, R_N − c_DAMP v_n)                              (eq. 9, never pulling)
-    F_T  = −μ N V_T / sqrt(|V_T|² + v_reg²)                      (eqs. 7–8, sign of NOTES)
-    f    = N n + F_T
-
-with n the patch normal, v_rel the node's velocity relative to the patch body's material
-point at the node, v_n = v_rel · n (positive when separating) and V_T = v_rel − v_n n.
-The regularisation speed v_reg turns e_T = V_T/|V_T| (undefined at rest) into a smooth
-function; below v_reg friction falls linearly to zero. The patch body receives −f at the
-same point, so the reactions are equal and opposite, and with c = μ = 0 the contact force
-derives from the potential ∫ R_N dΔs (energy is conserved).
-
-Friction is μ times the actual normal force N (spring and damper together, clipped at
-zero), |R_N| of eq. (7) read as the force the node bears: a node separating fast, whose
-damper cancels its spring (N = 0), carries no friction.
+with n the patch normal, v_rel the node's velocity relative to the patch body at the node,
+v_n = v_rel · n and V_T = v_rel − v_n n. The patch body receives −f at the same point.
+Theory: docs/contact.md.
 """
 
 from __future__ import annotations

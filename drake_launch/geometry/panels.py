@@ -1,29 +1,17 @@
 """Exact clipping of hull panels at the water surface and integration of linear pressure.
 
-All hulls of the launch system form one `PanelSet`; every evaluation treats all their
-panels together, in compiled (numba) loops: the cut needs per-panel case logic and, at a
-few hundred panels, numpy's per-call overhead (~100 array operations per hull) would
-dominate the cost of a derivative evaluation. There is no per-panel Python loop. Every
-vector is in the world frame W (CONVENTIONS.md) unless its name says otherwise.
+All hulls form one `PanelSet`, treated together in compiled (numba) loops; no per-panel
+Python loop. Every vector is in the world frame W (CONVENTIONS.md) unless its name says
+otherwise. A triangle with corner depths d_i is cut where the linear interpolant of d
+vanishes (at most two wetted sub-triangles, the panel's winding). For a linear pressure p
+over a sub-triangle with corners r_i and area vector S = ½ (r_1 − r_0) × (r_2 − r_0) = A n
+(paper eq. 3, made exact):
 
-Clipping (paper, "Hydrostatic and hydrodynamic forces": "the submerged part and the centre
-of the panel were to be calculated"): a triangle whose corners have depths d_i below the
-water surface is cut where the linear interpolant of d vanishes. The wetted part is a
-triangle (one corner wet) or a quadrilateral (two corners wet), returned as at most two
-sub-triangles per panel with the panel's outward winding.
+    F = −S (p_0 + p_1 + p_2) / 3,
+    M_O = −(1/12) [Σ p_i r_i + (Σ p_i)(Σ r_i)] × S,
 
-Integration (paper eq. 3, made exact): for a linear pressure p over a sub-triangle with
-corners r_i, area vector S = ½ (r_1 − r_0) × (r_2 − r_0) = A n,
-
-    F = −∫ p n dA = −S (p_0 + p_1 + p_2) / 3,
-    ∫ p r dA     = (A / 12) [Σ p_i r_i + (Σ p_i)(Σ r_i)],
-    M_O = ∫ r × (−p n) dA = −(1/12) [Σ p_i r_i + (Σ p_i)(Σ r_i)] × S.
-
-The second line is the exact second-order (linear × linear) triangle rule. In still water
-p = ρ g d is linear in position, so the sum over a closed hull equals the buoyancy of the
-exactly clipped volume and its moment (divergence theorem), at any heel and trim and for a
-mesh of any fineness. The centroid rule of eq. (3) alone gets the force right but not the
-moment on a partly wetted or coarse panel.
+so in still water a closed hull's sum is the exact buoyancy of the clipped volume and moment.
+Theory: docs/panels.md.
 """
 
 from __future__ import annotations

@@ -4,26 +4,14 @@ before anything runs.
 `load_scenario(path, overrides)` reads the YAML file, merges ``key.path=value`` overrides
 over it, checks every key and value against the schema, loads the result with
 `pydrake.common.yaml.yaml_load_typed` over the defaults of `schema.Scenario` and checks
-the keys that depend on each other (the files the scenario points at are checked by
-`drake_launch.diagram.inputs.check_inputs`). Every problem is a `ScenarioError` naming the
-file, the dotted key and what is allowed, on one line (values in messages are shortened:
-a message never formats a huge value).
+the keys that depend on each other. Every problem is a `ScenarioError` naming the file,
+the dotted key and what is allowed, on one line.
 
-The YAML document (`parse_yaml`) is parsed with PyYAML, the library under
-`pydrake.common.yaml` (same YAML 1.1 rules, so a file reads the same here and in Drake),
-with checks Drake's loader lacks:
-
-- a mapping at the top (a list or a scalar is refused);
-- no duplicate key in a mapping (YAML would keep the last silently): the key and both
-  line numbers are reported;
-- a bound on the document's size once its aliases are expanded (`MAX_YAML_NODES`), so an
-  alias-expansion bomb is refused in milliseconds instead of filling the memory;
-- no recursive alias, no nesting deeper than `MAX_YAML_DEPTH`, no custom tag, no file
-  larger than `MAX_SCENARIO_BYTES`, UTF-8 text.
-
-Every number must be finite unless its schema field says ``finite=False`` in its metadata
-(no field does today): ``inf`` in an inertia, a centre of mass or a start position is bad
-input, named with its key and index.
+`parse_yaml` parses with PyYAML (the library under `pydrake.common.yaml`) plus checks
+Drake's loader lacks: a mapping at the top, no duplicate key, bounded alias expansion
+(`MAX_YAML_NODES`), depth (`MAX_YAML_DEPTH`) and size (`MAX_SCENARIO_BYTES`), no custom
+tag. Every number must be finite unless its field says ``finite=False``.
+Theory: docs/scenarios.md.
 """
 
 from __future__ import annotations

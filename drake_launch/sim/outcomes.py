@@ -1,34 +1,16 @@
 """The outcomes of one launch that a naval architect signs off (summary.json "outcomes").
 
-Read off the integrator's steps (exact solution points) and, for the clearances, the
-output samples:
+Read off the integrator's steps and, for the clearances, the output samples: the phases
+of a ramp launch as MSC/Circ.616 (1993), annex 3.1.2, names them (ramp, rotation,
+free fall, water entry); water entry (first wetted part in the lower half of the hull,
+z_M < height/2; pitch; velocity relative to the water); headway (mean velocity along the
+ship's x_S, aft, over `outcomes.headway_window` s after entry); clearances to the ramp's
+end edge and the ship's hull after the last ramp contact; the ramp's largest angle and
+upper stop; and the time of rest.
 
-- the phases of a ramp launch as MSC/Circ.616 (1993), annex 3.1.2, names them, by their
-  start times: the ramp phase (from the release: the module slides), the rotation phase
-  ("ends when the lifeboat is no longer in contact with the launch ramp"; it starts when
-  the centre of gravity passes the end of the ramp), the free-fall phase (from the end of
-  the last ramp contact) and the water-entry phase (from the first contact with the
-  water). A module that reaches the water while still on the ramp (a ramp dipping into the
-  sea) has its water entry before its rotation ends: both are reported as they happen;
-- water entry: whether the hull is first into the water (Circ.616 2.4.1: the first wetted
-  part lies in the lower half of the hull, z_M < height/2, rather than its top or
-  superstructure), the pitch angle and the velocity relative to the water at entry;
-- headway (Circ.616 2.4.1, "positive headway immediately"): the module's mean velocity
-  away from the ship's stern, along the ship's x_S (aft), over `outcomes.headway_window`
-  seconds after entry, and whether it is positive;
-- clearances after the last ramp contact: the least distance between the module's hull and
-  the ramp's end edge, and between the module's hull and the ship's hull, once the module
-  has first drawn `outcomes.separation_distance` clear of each (right after the last
-  contact the gap to the edge is zero by definition; what matters is whether the module
-  comes back, e.g. pushed by a wave);
-- the ramp: its largest angle and whether it reached its upper stop (36°, the stop's
-  moment nonzero), with the stop's largest moment;
-- rest: from when on (after the last ramp contact) the module has stopped heaving and
-  rocking: its heave speed below `outcomes.rest_heave_speed` and its angular speed below
-  `outcomes.rest_angular_speed` for the rest of the run (it may still drift; None if not
-  within the run).
-
+Frames: W for positions, the ship frame S for headway, the module frame M for z_M.
 Column names are the constants of the systems and kinematics that declare them.
+Theory: docs/outcomes.md.
 """
 
 from __future__ import annotations
