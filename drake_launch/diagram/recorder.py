@@ -1,27 +1,15 @@
 """`LaunchRecorder`: records the plant and every system's declared records
 (`forces.records.Record`) at every integrator step.
 
-What it records is what a Hermite interpolation needs, the state and its time derivative
-at every step end, and every record there; the uniform output samples are made from
-those afterwards (`results.py`), so the output rate never shortens the integrator's steps.
-
-It records at a step end without an evaluation of its own. Drake's error-controlled step
-saves the state through a mutable reference first (`IntegratorBase::
-StepOnceErrorControlledAtMost`), which marks everything computed at the step end out of
-date, so the next step's first stage evaluates the whole Diagram again at that very state
-and time. The Simulator's monitor therefore only tells the recorder the step end it waits
-for (`expect`); the recorder has one constant continuous state (derivative 0, so neither
-the steps nor the solution change) whose derivative Drake asks for in every evaluation of
-the Diagram, after the plant's; when that evaluation is at the expected time and state,
-every record, the body accelerations and the generalized accelerations v̇ are cache reads
-of the evaluation in hand (`DoCalcTimeDerivatives` → `_append`). q̇ = N(q) v is the plant's
-own map. The last step end, which no further step evaluates, is recorded by a full
-evaluation (`finish`), as is any step end recorded outside a simulation (`record`) and
-one that the next step does not start by evaluating (Drake's velocity-implicit Euler:
-`expect` finds it still waiting and evaluates a scratch context at its time and state).
-Recording from the monitor instead cost one full evaluation per step (about 20 % of a
-run in scenario 1); Drake's own dense output costs more still (it changes the step
-sequence and adds evaluations).
+It records what a Hermite interpolation needs, the state and its time derivative at every
+step end, and every record there; the uniform output samples are made afterwards
+(`results.py`), so the output rate never shortens the integrator's steps. It records
+without an evaluation of its own: the Simulator's monitor announces the step end
+(`expect`), and the recorder's one constant continuous state (derivative 0) has its
+derivative asked for in the next evaluation of the Diagram at that time and state, where
+records and accelerations are cache reads (`DoCalcTimeDerivatives` → `_append`).
+`finish` and `record` evaluate fully where no step does. q̇ = N(q) v is the plant's map.
+Theory: docs/recorder.md.
 """
 
 from __future__ import annotations

@@ -1,27 +1,16 @@
 """`Diffraction`: the wave diffraction force on a BEM hull (the `bem` hydrodynamic model).
 
-The incident-wave (Froude–Krylov) pressure is integrated on the wetted panels
-(`hydrostatics.py`, exact and nonlinear in the hull's pose); what linear potential theory
-adds is the scattered wave's force, the diffraction force of the BEM solution
-(`bem.coefficients.BemCoefficients.F_diffraction`: per unit amplitude, body axes at the
-centre of mass, phase referenced at the origin of W with the hull at its reference pose).
-For the sea's
-components ζ_i = a_i r(t) cos(k_i·x − ω_i t + φ_i) (r the start-up ramp):
+The Froude–Krylov pressure is integrated on the wetted panels (`hydrostatics.py`); this adds
+the scattered wave's force from the BEM solution (`BemCoefficients.F_diffraction`: per unit
+amplitude, body axes at the centre of mass, phase at the origin of W, reference pose). For
+the components ζ_i = a_i r(t) cos(k_i·x − ω_i t + φ_i) (r the start-up ramp):
 
     F_B(t) = (S/S0) Σ_i Re[ a_i r(t) e^{iφ_i} F̂(ω_i, β_i − ψ) e^{i k_i·Δ} e^{−iω_i t} ]
 
-with ψ the hull's yaw from its reference heading (the wave meets a turned hull from
-β_i − ψ), Δ the horizontal displacement of its centre of mass from the reference position
-(the wave's phase there), and S/S0 its wetted area over the reference one (the eq. 18
-scaling of the added mass and the radiation memory, `added_mass.py`, `radiation.py`).
-F̂ is interpolated linearly in ω over the BEM's frequencies (to zero at ω = 0: a long wave
-passes a small body unscattered) and periodically in β over its directions; beyond the
-highest BEM frequency it is held at its last value. The body-axes wrench is turned to W and
-its moment shifted to the body origin for the plant.
-
-The paper model's long-wave counterpart of this force is the added mass acting on the
-water's acceleration (`added_mass.py`); a `bem` hull has that term off, so the two are
-never both applied.
+with ψ the hull's yaw from its reference heading, Δ the horizontal displacement of its
+centre of mass and S/S0 the eq. 18 wetted-area scaling. The body-axes wrench is turned to W
+and its moment shifted to the body origin for the plant.
+Theory: docs/bem.md.
 """
 
 from __future__ import annotations

@@ -1,23 +1,11 @@
 """Writing a run's outputs: a run folder is written whole or not at all.
 
-`write_outputs` renders every file in memory first, writes them into a temporary sibling
-folder (``.<name>.tmp-XXXX`` beside the output folder) and then renames that folder into
-place, so the output folder holds one run's complete set or nothing:
-
-- a folder that holds an earlier run's outputs (only the names in `RUN_OUTPUTS`) is
-  replaced *whole*: the earlier run's figures or ``playback.html`` do not linger beside
-  the new data;
-- a folder holding anything else (a user's own file, a subfolder) is refused, never
-  deleted; so are a path naming a file, a symbolic link, the current folder or one of its
-  parents, and an empty path;
-- `RunFolder` checks the path and creates the temporary folder when it is opened, so the
-  command line opens it *before* the simulation: an unusable path costs no simulation;
-- the swap (rename the old folder aside, the new one into place, delete the old) runs
-  with SIGINT and SIGTERM held back, so an interrupt lands before it (the temporary folder
-  is deleted, the earlier run stays) or after it (the new run is complete);
-- files and folders follow the umask (not the 0600/0700 of `tempfile`).
-
+`write_outputs` renders every file in memory, writes them into a temporary sibling folder
+(``.<name>.tmp-XXXX``) and renames it into place: an earlier run's outputs (only names in
+`RUN_OUTPUTS`) are replaced whole, anything else is refused, never deleted. `RunFolder`
+checks the path before the simulation; the swap runs with SIGINT and SIGTERM held back.
 `atomic_write_bytes` writes one file the same way (temporary file, then `os.replace`).
+Theory: docs/outputs.md.
 """
 
 from __future__ import annotations

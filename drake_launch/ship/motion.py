@@ -2,22 +2,14 @@
 components (the same `WaveField` the other bodies feel).
 
 Frames (CONVENTIONS.md): W world, S ship (x aft, y starboard, z up, origin on the hinge
-axis). The RAO table is in vessel axes O (x forward, y port, z up) at the RAO origin R
-(`ship.rao_origin`, given in S); O is S turned by 180° about z, so
-(surge, sway, heave, roll, pitch, yaw)_S = (−surge, −sway, heave, −roll, −pitch, yaw)_O.
-The ship heads along −x_W at `forward_speed` U; a wave travelling in direction β (from
-+x_W towards +y_W) meets it at the relative propagation direction β − 180° (OrcaFlex
-convention: 180 = head seas, i.e. waves running aft along +x_W).
+axis), O the RAO's vessel axes (S turned 180° about z) at the RAO origin R. The ship
+heads along −x_W at speed U; each degree of freedom follows
 
-Component i at the moving RAO origin p_R(t) = p_R0 + U t: ζ = a_i r(t) cos(ω_e t − ψ_i)
-with the encounter frequency ω_e = ω_i − k_i · U and ψ_i = k_i · p_R0 + φ_i; r(t) is the
-waves' start-up ramp. The motion of each degree of freedom is
-x(t) = r(t) Re Σ_i a_i H_i e^{i(ω_e t − ψ_i)}, with the zero-speed table read at the
-encounter period 2π/|ω_e| (the ship responds at the frequency it meets the waves; H_i
-conjugated where ω_e < 0, so that the lag is behind the wave as the ship meets it), and
-its first and second time derivatives follow analytically (ramp included). The ship
-frame: R_WS = RollPitchYaw(roll, pitch, yaw) (Drake's extrinsic X-Y-Z), p_WSo = p_WR −
-R_WS p_SR.
+    x(t) = r(t) Re Σ_i a_i H_i e^{i(ω_e t − ψ_i)},   ω_e = ω_i − k_i · U,
+
+with the table read at the encounter period 2π/|ω_e| and its derivatives analytic; then
+R_WS = RollPitchYaw(roll, pitch, yaw), p_WSo = p_WR − R_WS p_SR.
+Theory: docs/ship_motion.md.
 """
 
 from __future__ import annotations

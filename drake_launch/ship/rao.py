@@ -1,24 +1,15 @@
 """Response amplitude operator (RAO) tables of the ship's motion.
 
-Layout read (the common OrcaFlex/AVEVA-style CSV; lines starting with '#' are comments):
-one row per (direction, period), columns
+Reads the common OrcaFlex/AVEVA-style CSV: one row per (direction, period), with amplitude
+and phase columns for surge, sway, heave, roll, pitch and yaw. Conventions (OrcaFlex's
+displacement RAOs): vessel axes x forward, y port, z up, at the RAO origin; amplitudes in
+m/m and deg/m; with ζ(origin, t) = a cos(ωt) the response is
 
-    direction_deg, period_s (or frequency_rad_s, or frequency_hz),
-    surge_amp, surge_phase_deg, sway_amp, sway_phase_deg, heave_amp, heave_phase_deg,
-    roll_amp, roll_phase_deg, pitch_amp, pitch_phase_deg, yaw_amp, yaw_phase_deg
+    x(t) = amp · a · cos(ωt − phase);
 
-Conventions (those of OrcaFlex's displacement RAOs):
-- vessel axes x forward, y port, z up, at the RAO origin;
-- amplitudes in m per m of wave amplitude (surge, sway, heave) and deg per m (roll,
-  pitch, yaw);
-- phase = lag of the response maximum behind the wave crest passing the RAO origin: with
-  ζ(origin, t) = a cos(ωt) the response is x(t) = amp · a · cos(ωt − phase);
-- direction = direction of wave propagation from the vessel's bow (+x) towards port
-  (+y): 180 = head seas, 0 = following seas.
-
-A table over 0–180° is extended to 180–360° by the ship's port/starboard symmetry
-(sway, roll and yaw change sign). Between rows the complex RAO is interpolated
-bilinearly in direction and period; outside the period range the end values are used.
+direction of propagation from the bow (+x) towards port: 180 = head seas. 0–180° tables
+are mirrored by port/starboard symmetry; the complex RAO is interpolated bilinearly.
+Theory: docs/ship_motion.md.
 """
 
 from __future__ import annotations

@@ -1,23 +1,13 @@
 """Static equilibrium of the ramp (and of the module resting on it) in still water.
 
-The stability configuration of a scenario (`stability_scenario`): still water, a fixed
-ship, the ramp free on its hinge, and either no module or the module resting on the ramp
-at a given station, held by its hook (never released). The equilibrium is the
-configuration where the Diagram's accelerations vanish at zero velocity. By symmetry the
-module stays on the centre plane (y = roll = yaw = 0), so the unknowns are the ramp angle
-θ and, with the module, its station s along the ramp, its offset n normal to the deck and
-its pitch φ relative to the ramp; the equations are the hinge acceleration and the
-module's ω̇_y, v̇_x, v̇_z.
-
-The hinge moment can be flat (a fully immersed or a dry pontoon) and is stiff at the
-stops, so θ is not left to a Newton step: the hinge acceleration is scanned over the
-stop range widened by 3° on each side (the stops' springs make an equilibrium there when
-the ramp rests on one), every sign change is bracketed and refined with scipy's
-`brentq`, and the module's three unknowns are solved at each θ with `root` (hybrid
-Powell), continued from the neighbouring angle in two monotone sweeps outwards from the
-initial angle. Equilibria where the hinge acceleration falls through zero are stable in
-the static sense; the one nearest the scenario's initial angle is returned, all are
-listed.
+The stability configuration (`stability_scenario`): still water, a fixed ship, the ramp
+free on its hinge, and either no module or the module held on the ramp at a station. The
+equilibrium is where the Diagram's accelerations vanish at zero velocity; on the centre
+plane the unknowns are the ramp angle θ and the module's station s, normal offset n and
+relative pitch φ, the equations the hinge acceleration and the module's ω̇_y, v̇_x, v̇_z.
+θ is bracketed by a scan and `brentq`, the module's unknowns solved by `root` at each θ;
+the stable equilibrium nearest the initial angle is returned, all are listed.
+Theory: docs/stability.md.
 """
 
 from __future__ import annotations

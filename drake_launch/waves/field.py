@@ -1,24 +1,16 @@
 """Airy (linear) wave kinematics for a sum of regular components, vectorised.
 
-Component i has amplitude a_i [m], angular frequency ω_i [rad/s], phase φ_i [rad] and
-direction β_i [rad] (travelling along e_i = (cos β_i, sin β_i, 0) in W, CONVENTIONS.md).
-With k_i from the dispersion relation ω² = g k tanh(k h) (deep water: ω² = g k, eq. 24)
-and the phase θ_i = k_i (e_i · x) − ω_i t + φ_i:
+Component i (amplitude a_i, frequency ω_i, phase φ_i, direction β_i: travelling along
+e_i = (cos β_i, sin β_i, 0) in W, CONVENTIONS.md), k_i from ω² = g k tanh(k h) (eq. 24),
+θ_i = k_i (e_i · x) − ω_i t + φ_i:
 
-    ζ       = Σ a_i cos θ_i                                     (eqs. 22, 30)
-    u_h     = Σ a_i ω_i F_c(k_i, z') cos θ_i e_i                (eq. 26)
-    w       = Σ a_i ω_i F_s(k_i, z') sin θ_i                    (eq. 27)
-    p_dyn   = Σ ρ g a_i F_p(k_i, z') cos θ_i                    (eq. 29)
+    ζ = Σ a_i cos θ_i (eqs. 22, 30),   u_h = Σ a_i ω_i F_c cos θ_i e_i (eq. 26),
+    w = Σ a_i ω_i F_s sin θ_i (eq. 27),   p_dyn = Σ ρ g a_i F_p cos θ_i (eq. 29),
 
-with F_c = cosh k(z'+h)/sinh kh, F_s = sinh k(z'+h)/sinh kh, F_p = cosh k(z'+h)/cosh kh
-(all → e^{kz'} in deep water; a k g/ω = a ω there, so eq. 26 is the same expression).
-
-Stretching: the profiles are evaluated at the Wheeler-stretched coordinate
-z' = h (z − ζ)/(h + ζ) (deep water: z' = z − ζ), which maps the instantaneous surface to
-z' = 0 and the sea bed to itself. The total pressure ρ g (−z) + p_dyn is then exactly zero
-on the surface of every component sum, and nothing grows above the crest as e^{kz} would.
-
-The paper's sign slip in eq. (28) is corrected (docs/paper_data.md): p_dyn > 0 under a crest.
+with the depth profiles F evaluated at the Wheeler-stretched z' = h (z − ζ)/(h + ζ), so the
+total pressure is zero on the surface. The paper's sign slip in eq. (28) is corrected
+(docs/paper_data.md): p_dyn > 0 under a crest.
+Theory: docs/waves.md.
 """
 
 from __future__ import annotations
