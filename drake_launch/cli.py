@@ -7,14 +7,9 @@
     drake-launch play DIR [--host HOST] [--port N] [--forces]   serve a run in Meshcat
     drake-launch bem SCENARIO [--set ...] [--no-progress]   BEM coefficients of its hulls
 
-Exit status: 0 success; 2 bad input (scenario, override, mesh, table, flag, output path),
-with one line naming the file or flag, the key, the value and what is allowed; 3 the
-simulation diverged (time, body, cause), or `stability` found no converged equilibrium
-(its report is still written); 130 / 143 interrupted by SIGINT (Ctrl-C) / SIGTERM; 1 an
-internal error (one line; DRAKE_LAUNCH_DEBUG=1 shows the traceback). No traceback for any
-of them, and no output files from a failed or interrupted run: the output folder is
-written whole or not at all (`drake_launch.output.write`), and an earlier run's folder
-given again is replaced whole.
+Exit status: 0 success; 2 bad input; 3 diverged, or no converged equilibrium; 130 / 143
+SIGINT / SIGTERM; 1 an internal error (DRAKE_LAUNCH_DEBUG=1 shows the traceback).
+Theory: docs/cli.md.
 """
 
 from __future__ import annotations

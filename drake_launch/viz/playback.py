@@ -1,22 +1,12 @@
 """A launch drawn and animated in Drake's Meshcat, and its self-contained HTML export.
 
-Scene tree (all under ``/drake_launch``; frames as in CONVENTIONS.md):
-
-- ``ship``, ``ramp``, ``pontoon``, ``module``: each body's hull (`Layout`) drawn in its own
-  frame B at the path, whose transform is animated with X_WB from the run.
-- ``water``: in still water one flat translucent rectangle at z_W = 0; in waves one coarse
-  grid surface ζ(x, y, t) per water frame (``water/k0000``, ...), each made visible only
-  during its own frame interval (a Meshcat animation animates transforms and properties,
-  not vertices).
-- ``forces/contact`` and ``forces/hydrodynamic`` (optional): arrows from the module's
-  centre of mass along the net contact force and along the sum of the hydrostatic, drag
-  and slamming forces on the module, ARROW_M_PER_WEIGHT metres long per module weight
-  (capped at ARROW_MAX_LENGTH).
-
-The animation is built as a `MeshcatAnimation` at integer frame numbers (frame k at time
-k / fps): converting times to frames goes through `floor`, which for times such as
-123 / 15 lands one frame early, and a visibility switch of the water one frame off would
-show two surfaces at once.
+Scene tree, all under ``/drake_launch`` (frames as in CONVENTIONS.md): ``ship``, ``ramp``,
+``pontoon``, ``module``, each body's hull drawn in its own frame B and animated with X_WB
+from the run; ``water``, a flat rectangle at z_W = 0 in still water or one grid surface
+ζ(x, y, t) per water frame, each visible only in its own frame interval; optionally
+``forces/contact`` and ``forces/hydrodynamic``, arrows from the module's centre of mass.
+The animation is a `MeshcatAnimation` at integer frame numbers (frame k at time k / fps).
+Theory: docs/playback.md.
 """
 
 from __future__ import annotations

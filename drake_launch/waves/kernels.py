@@ -1,20 +1,14 @@
 """Compiled Airy kinematics over points × components (the formulas of `field.py`).
 
-Written with numba because the sum over components has to be evaluated at every hull
-vertex at every derivative evaluation: with 200 components and ~500 vertices that is 10⁵
-(point, component) pairs, and numpy's temporaries of that size cost more than the
-arithmetic. (numba's parallel loops were measured slower here than the serial ones: two cores, small
-arrays.)
+Written with numba: the sum over components is evaluated at every hull vertex at every
+derivative evaluation. Depth profiles, stable for any kh (E = e^{k z'}, F = e^{−k(z' + 2h)},
+D = e^{−2kh}; h = inf gives the deep-water limits), e.g. for the pressure
 
-Depth profiles, stable for any kh (E = e^{k z'}, F = e^{−k(z' + 2h)}, D = e^{−2kh};
-h = inf gives F = D = 0, the deep-water limits e^{kz'}):
+    cosh k(z'+h) / cosh kh = (E + F)/(1 + D),
 
-    cosh k(z'+h) / cosh kh = (E + F)/(1 + D)      pressure
-    cosh k(z'+h) / sinh kh = (E + F)/(1 − D)      horizontal velocity / (a ω)
-    sinh k(z'+h) / sinh kh = (E − F)/(1 − D)      vertical velocity / (a ω)
-
-Wheeler stretching: z' = h (z − ζ)/(h + ζ) (deep water: z − ζ), clipped to z' ≤ 0.
+at the Wheeler-stretched z' = h (z − ζ)/(h + ζ), clipped to z' ≤ 0 (points in W).
 Deep water is passed as h ≤ 0.
+Theory: docs/waves.md.
 """
 
 from __future__ import annotations

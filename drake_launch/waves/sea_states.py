@@ -2,20 +2,13 @@
 Pierson–Moskowitz spectra with optional cos-2s spreading, an imported table of
 components, or a measured elevation record.
 
-Spectral shapes and the directional spreading come from `wavespectra` (maintained, used
-as a library: `construct.frequency.jonswap` / `pierson_moskowitz`, scaled to 4 √m0 = Hs,
-and `construct.direction.cartwright`). The discretisation is ours:
-
-- frequencies: n equal bins over [f_lo, f_hi] = [lo · f_p, hi · f_p]; each component sits
-  at a random frequency inside its bin (seeded), so the record does not repeat after
-  1/Δf; its variance a²/2 is the spectrum's integral over the bin (with spreading, times
-  the spreading's share of its direction bin), so Σ a²/2 = m0 of the band whatever the
-  seed;
-- phases: uniform on [0, 2π) from `numpy.random.default_rng(seed)`;
-- directions: with spreading, n_dir equal bins over β_m ± 90°.
-
-Same seed, same sea; another seed, the same amplitudes and frequencies bins with other
-phases and jitter.
+Spectral shapes and spreading come from `wavespectra` (scaled to 4 √m0 = Hs); the
+discretisation is ours: n equal frequency bins over [lo · f_p, hi · f_p], each component
+at a seeded random frequency in its bin with variance a²/2 the spectrum's integral over
+the bin (Σ a²/2 = m0 of the band), phases uniform on [0, 2π) from
+`numpy.random.default_rng(seed)`, directions in n_dir bins over β_m ± 90° (angles in W).
+Same seed, same sea.
+Theory: docs/waves.md.
 """
 
 from __future__ import annotations
