@@ -1,15 +1,15 @@
 """`Effect`: one physical effect as a plain object that the force host calls.
 
-The host (`diagram/hull_forces.py`) reads the plant once per evaluation and hands every effect the
-same `Evaluation` (poses, velocities, the sea, the results of the effects before it). An
-effect is a small object made from a frozen spec (Drake's ForceElement shape):
+The host (`diagram/hull_forces.py`) reads the plant once per evaluation and hands every
+effect the same `Evaluation` (poses, velocities, the sea, the earlier effects' results).
+An effect is a small object made from a frozen spec (Drake's ForceElement shape):
 
 - ``NAME``: its name in the Diagram's outputs (``<NAME>.<output>``) and records;
 - ``UPSTREAM``: the effects whose results it reads (added before it, passed by keyword);
 - ``from_scenario(s, model) -> spec | None``: whether it is present, with which parameters;
-- ``build(spec, model, **upstream) -> Effect``: the object;
-- ``calc(ev) -> result``: one evaluation; ``wrenches(result)``: its rows [m_Bo; f] (W) on
-  ``body_indices`` (none for a stage such as the wetted surface);
+- ``build(spec, model, **upstream) -> Effect``: the object; ``calc(ev) -> result``: one
+  evaluation; ``wrenches(result)``: its rows [m_Bo; f] (W) on ``body_indices`` (none for
+  a stage such as the wetted surface);
 - ``outputs`` (name → size) and ``output(name, result)``: vectors the host puts on ports
   (records read them); ``records``: which of them become timeseries columns;
 - ``num_states``, ``derivatives(ev, result)``: continuous states of its own (a memory).
