@@ -17,51 +17,8 @@ from scipy.optimize import brentq
 
 from drake_launch.diagram.launch_diagram import make_launch_diagram
 from drake_launch.sim.run import run_launch
-from tests.conftest import Ry, box_mesh, make_scenario, sliced_volume, transform
-
-
-def hinge_moment(theta: float, s) -> float:
-    """Moment about +y at the hinge [N m] (positive lowers the free end)."""
-    r, p, env = s.ramp, s.pontoon, s.environment
-    rho, g = env.water_density, env.gravity
-    R = Ry(theta)
-    o = np.array([0.0, 0.0, s.ship.hinge_height])
-    x_p = r.length - p.end_offset - p.length / 2
-    c_p = np.array([x_p, 0.0, -r.structure_depth - p.height / 2])
-    pontoon = transform(box_mesh([-p.length / 2, -p.breadth / 2, -p.height / 2],
-                                 [p.length / 2, p.breadth / 2, p.height / 2]), R, R @ c_p + o)
-    structure = transform(box_mesh([0, -r.breadth / 2, -r.structure_depth],
-                                   [r.length, r.breadth / 2, 0.0]), R, o)
-    fraction = (r.mass / r.steel_density) / (r.length * r.breadth * r.structure_depth)
-
-    def my(point, f):  # y-moment about the hinge of a vertical force f at point
-        return -(point[0] - o[0]) * f  # (r × F)_y = r_z F_x − r_x F_z with F = (0, 0, f)
-
-    m = my(R @ np.array([r.length / 2, 0, -r.structure_depth / 2]) + o, -r.mass * g)
-    m += my(R @ c_p + o, -p.mass * g)
-    v, c = sliced_volume(pontoon)
-    m += my(c, rho * g * v)
-    v, c = sliced_volume(structure)
-    m += my(c, rho * g * v * fraction)
-    return m
-
-
-def hinge_inertia(ld, s) -> tuple[float, float]:
-    """(I, A) about the hinge axis [kg m²]: the rigid inertia of ramp and pontoon (parallel
-    axes from the scenario's inertias and the layout's centres of mass) and the added
-    inertia of pontoon and structure, A0 of each (body axes = ramp axes, about its centre
-    of mass) seen by the hinge rotation V = [e_y; e_y × r]."""
-    lay = ld.layout
-    r_cm, p_cm = lay.ramp_com_R, lay.X_RP.translation()
-    I = (s.ramp.inertia[1] + s.ramp.mass * (r_cm[0] ** 2 + r_cm[2] ** 2)
-         + s.pontoon.inertia[1] + s.pontoon.mass * (p_cm[0] ** 2 + p_cm[2] ** 2))
-    A = 0.0
-    ey = np.array([0.0, 1.0, 0.0])
-    for h in ld.effects["added_mass"].hulls:
-        rc = r_cm if h.name == "ramp_structure" else p_cm
-        V = np.concatenate([ey, np.cross(ey, rc)])
-        A += V @ h.A0 @ V
-    return I, A
+from tests.conftest import make_scenario
+from tests.helpers import hinge_moment
 
 
 def hinge_acceleration(ld, context, theta: float) -> float:

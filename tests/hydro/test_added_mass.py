@@ -21,7 +21,7 @@ from drake_launch.hydro.added_mass import AddedMass
 from drake_launch.hydro.reference import AddedMassHull
 from drake_launch.sim.run import run_launch
 from tests.conftest import make_scenario
-from tests.diagram.test_ramp_equilibrium import hinge_inertia, hinge_moment
+from tests.helpers import hinge_inertia, hinge_moment
 
 
 def periods(t, y):

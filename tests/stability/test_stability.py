@@ -20,7 +20,7 @@ from drake_launch.stability.linearize import central_difference, linearize
 from drake_launch.stability.maps import stability_map
 from drake_launch.stability.study import ramp_stability
 from tests.conftest import Ry, make_scenario
-from tests.diagram.test_ramp_equilibrium import hinge_inertia, hinge_moment
+from tests.helpers import hinge_inertia, hinge_moment
 
 
 def module_moment(theta, s, station):

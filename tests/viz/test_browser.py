@@ -30,8 +30,8 @@ import urllib.request
 import numpy as np
 import pytest
 
+from tests.helpers import serving
 from tests.viz.conftest import CLI
-from tests.viz.test_cli_play import serving
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"

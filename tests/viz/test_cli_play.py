@@ -4,10 +4,6 @@ with a message and no traceback."""
 
 from __future__ import annotations
 
-import contextlib
-import re
-import select
-import signal
 import subprocess
 import time
 
@@ -31,34 +27,6 @@ def test_help_explains_the_playback_options():
     out = run("play", "--help").stdout
     for opt in ("DIR", "--host", "--port", "--forces", "localhost", "Ctrl-C"):
         assert opt in out
-
-
-@contextlib.contextmanager
-def serving(run_dir, *extra, timeout=90.0):
-    """`drake-launch play run_dir --port 0` running; yields the URL it prints. On exit it
-    is stopped with SIGINT (Ctrl-C) and must end with status 0."""
-    proc = subprocess.Popen([*CLI, "play", str(run_dir), "--port", "0", *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + timeout
-        url, seen = None, ""
-        while url is None and time.monotonic() < deadline and proc.poll() is None:
-            ready, _, _ = select.select([proc.stdout], [], [], 0.5)
-            if ready:
-                line = proc.stdout.readline()
-                seen += line
-                m = re.search(r"(http://\S+)", line)
-                url = m.group(1) if m else None
-        assert url, f"no URL printed; stdout {seen!r}, exit {proc.poll()}"
-        yield url
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=30)
-        assert proc.returncode == 0, err
-        assert "Traceback" not in err and "stopped" in out
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
 
 
 @pytest.mark.slow
