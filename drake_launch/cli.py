@@ -6,6 +6,9 @@
     drake-launch model SCENARIO --out DIR [--set ...]   write the SDFormat model + meshes
     drake-launch play DIR [--host HOST] [--port N] [--forces]   serve a run in Meshcat
     drake-launch bem SCENARIO [--set ...] [--no-progress]   BEM coefficients of its hulls
+    drake-launch stability SCENARIO [--map] [...]    the ramp's equilibrium and modes
+    drake-launch sweep SWEEP.yaml [--workers N | --scheduler ADDRESS] [--resume]
+    drake-launch sweep-plot DIR [--x KEY] [--y KEY] ...   the sweep's figures
 
 Exit status: 0 success; 2 bad input; 3 diverged, or no converged equilibrium; 130 / 143
 SIGINT / SIGTERM; 1 an internal error (DRAKE_LAUNCH_DEBUG=1 shows the traceback).
