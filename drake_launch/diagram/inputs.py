@@ -17,6 +17,7 @@ scenario, the key and the file.
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -144,12 +145,30 @@ class SeaStateWarning(UserWarning):
     """A sea state outside the range where the linear wave model describes real seas."""
 
 
+#: Scenario objects whose inputs passed `check_inputs`, with their repr then: a command
+#: checks once (the CLI, then `run_launch` and `make_launch_diagram` on the same object
+#: find it checked); a scenario changed since is checked again.
+_CHECKED: dict = {}  # id → (weak reference, repr)
+
+
 def check_inputs(s: Scenario, source: str = "") -> None:
     """Read every file the scenario uses, with the readers the simulation uses (so each is
     checked before anything runs): the wave table or record (when the waves use it), the
     RAO table (ship.motion = rao) and the user hull meshes (closed, consistent winding, size
     against the scenario's stated dimensions, face count). Readers cache what they read,
-    so building the Diagram afterwards does not read the files again."""
+    so building the Diagram afterwards does not read the files again. Once per scenario
+    object and content (`_CHECKED`)."""
+    state = repr(s)
+    seen = _CHECKED.get(id(s))
+    if seen is not None and seen[0]() is s and seen[1] == state:
+        return
+    _check_inputs(s, source)
+    for k in [k for k, (ref, _) in _CHECKED.items() if ref() is None]:
+        del _CHECKED[k]  # scenarios gone since
+    _CHECKED[id(s)] = (weakref.ref(s), state)
+
+
+def _check_inputs(s: Scenario, source: str) -> None:
 
     def wrap(key, fn, *args):
         try:
