@@ -200,138 +200,6 @@ def _cut_edge(pa, pb, da, db, out):
 
 
 @njit(cache=True)
-def _clip_kernel(p_WV, depth_v, faces, S_W, n_W, area, extra_v):
-    """Compiled loop of `wet_panels` (see there)."""
-    nf = faces.shape[0]
-    sub = np.empty((2 * nf, 3, 3))
-    subd = np.empty((2 * nf, 3))
-    subx = np.empty((2 * nf, 3))
-    subS = np.empty((2 * nf, 3))
-    subp = np.empty(2 * nf, np.int64)
-    index = np.empty(nf, np.int64)
-    wa = np.empty(nf)
-    wc = np.empty((nf, 3))
-    wn = np.empty((nf, 3))
-    ns = 0
-    nw = 0
-    d = np.empty(3)
-    q = np.empty((3, 3))
-    e = np.empty(3)
-    xv = np.empty(3)
-    i01 = np.empty(3)
-    i02 = np.empty(3)
-    for f in range(nf):
-        nwet = 0
-        for c in range(3):
-            d[c] = depth_v[faces[f, c]]
-            if d[c] > 0.0:
-                nwet += 1
-        if nwet == 0:
-            continue
-        if nwet == 3:
-            for c in range(3):
-                for j in range(3):
-                    sub[ns, c, j] = p_WV[faces[f, c], j]
-                subd[ns, c] = d[c]
-                subx[ns, c] = extra_v[faces[f, c]]
-            for j in range(3):
-                subS[ns, j] = S_W[f, j]
-                wc[nw, j] = (sub[ns, 0, j] + sub[ns, 1, j] + sub[ns, 2, j]) / 3.0
-                wn[nw, j] = n_W[f, j]
-            subp[ns] = nw
-            wa[nw] = area[f]
-            index[nw] = f
-            ns += 1
-            nw += 1
-            continue
-        # Roll so that corner 0 is the odd one out (the only wet corner when nwet = 1, the
-        # only dry one when nwet = 2); cyclic rolling keeps the outward winding.
-        r = 0
-        for c in range(3):
-            if (d[c] > 0.0) == (nwet == 1):
-                r = c
-                break
-        for c in range(3):
-            cc = (r + c) % 3
-            e[c] = d[cc]
-            xv[c] = extra_v[faces[f, cc]]
-            for j in range(3):
-                q[c, j] = p_WV[faces[f, cc], j]
-        _cut_edge(q[0], q[1], e[0], e[1], i01)
-        _cut_edge(q[0], q[2], e[0], e[2], i02)
-        s0 = ns
-        if nwet == 1:
-            # Tip triangle (q0, I01, I02).
-            for j in range(3):
-                sub[ns, 0, j] = q[0, j]
-                sub[ns, 1, j] = i01[j]
-                sub[ns, 2, j] = i02[j]
-            subd[ns, 0] = e[0]
-            subd[ns, 1] = 0.0
-            subd[ns, 2] = 0.0
-            subx[ns, 0] = xv[0]
-            subx[ns, 1] = 0.0
-            subx[ns, 2] = 0.0
-            ns += 1
-        else:
-            # Quadrilateral (I01, q1, q2, I02) as (I01, q1, q2) and (I01, q2, I02).
-            for j in range(3):
-                sub[ns, 0, j] = i01[j]
-                sub[ns, 1, j] = q[1, j]
-                sub[ns, 2, j] = q[2, j]
-                sub[ns + 1, 0, j] = i01[j]
-                sub[ns + 1, 1, j] = q[2, j]
-                sub[ns + 1, 2, j] = i02[j]
-            subd[ns, 0] = 0.0
-            subd[ns, 1] = e[1]
-            subd[ns, 2] = e[2]
-            subd[ns + 1, 0] = 0.0
-            subd[ns + 1, 1] = e[2]
-            subd[ns + 1, 2] = 0.0
-            subx[ns, 0] = 0.0
-            subx[ns, 1] = xv[1]
-            subx[ns, 2] = xv[2]
-            subx[ns + 1, 0] = 0.0
-            subx[ns + 1, 1] = xv[2]
-            subx[ns + 1, 2] = 0.0
-            ns += 2
-        atot = 0.0
-        for j in range(3):
-            wc[nw, j] = 0.0
-        for k in range(s0, ns):
-            ax = sub[k, 1, 0] - sub[k, 0, 0]
-            ay = sub[k, 1, 1] - sub[k, 0, 1]
-            az = sub[k, 1, 2] - sub[k, 0, 2]
-            bx = sub[k, 2, 0] - sub[k, 0, 0]
-            by = sub[k, 2, 1] - sub[k, 0, 1]
-            bz = sub[k, 2, 2] - sub[k, 0, 2]
-            sx = 0.5 * (ay * bz - az * by)
-            sy = 0.5 * (az * bx - ax * bz)
-            sz = 0.5 * (ax * by - ay * bx)
-            subS[k, 0] = sx
-            subS[k, 1] = sy
-            subS[k, 2] = sz
-            subp[k] = nw
-            a = np.sqrt(sx * sx + sy * sy + sz * sz)
-            atot += a
-            for j in range(3):
-                wc[nw, j] += a * (sub[k, 0, j] + sub[k, 1, j] + sub[k, 2, j]) / 3.0
-        if atot > 0.0:
-            for j in range(3):
-                wc[nw, j] /= atot
-        else:
-            for j in range(3):
-                wc[nw, j] = q[0, j]
-        for j in range(3):
-            wn[nw, j] = n_W[f, j]
-        wa[nw] = atot
-        index[nw] = f
-        nw += 1
-    return (sub[:ns], subd[:ns], subS[:ns], subp[:ns], index[:nw], wa[:nw], wc[:nw],
-            wn[:nw], subx[:ns])
-
-
-@njit(cache=True)
 def place_vertices(p_BV_B, vertex_body, R_WB, p_WBo, p_WV):
     """p_WV[i] = R_WB[b] p_BV_B[i] + p_WBo[b] for every vertex (b its hull), in place:
     the vertex part of `place`, the same operations."""
@@ -366,13 +234,16 @@ class WetBuffers:
 def wet_hulls_into(p_WV, depth_v, faces, face_body, S_B, n_B, R_WB, area, extra_v, p_WBo,
                    sub, subd, subS, subp, subx, subb, index, wa, wc, wn, pb, hull_area,
                    hull_centroid):
-    """`wet_panels` of all hulls and `hull_area_centroids`, in one pass, into preallocated
-    arrays; returns (number of sub-triangles, number of wetted panels).
+    """The wetted panels of all hulls (`wet_panels`, which calls it with one hull) and
+    `hull_area_centroids`, in one pass, into preallocated arrays; returns (number of
+    sub-triangles, number of wetted panels).
 
-    The same operations as `_clip_kernel` (with a face's area vector and normal in W, R_WB
-    of its hull times S_B, n_B as `place` writes them, computed only for wetted faces) and
-    `hull_area_centroids`. Also fills subb (the hull of each sub-triangle) and pb (of each
-    wetted panel)."""
+    A panel with three wet corners is kept whole; one with one wet corner gives its tip
+    triangle; one with two gives the wetted quadrilateral as two triangles (corner 0 rolled
+    to the odd one out, which keeps the outward winding), cut where the linear depth
+    interpolant vanishes. A face's area vector and normal in W are R_WB of its hull times
+    S_B, n_B, as `place` writes them, computed only for wetted faces. Also fills subb (the
+    hull of each sub-triangle) and pb (of each wetted panel)."""
     nf = faces.shape[0]
     R = R_WB
     ns = 0
@@ -543,16 +414,23 @@ def wet_panels(
     c = np.ascontiguousarray
     if vertex_extra is None:
         vertex_extra = np.zeros(len(vertex_depth))
-    (sub_vertices, sub_depths, sub_area_vectors, sub_panel, panel_index, wetted_area,
-     wetted_centroid, unit_normal, sub_extra) = _clip_kernel(
+    nf = len(faces)
+    B = WetBuffers(nf, len(vertex_depth), 1)
+    # One hull in W: its rotation the identity, so S_W and n_W pass through unchanged.
+    ns, nw = wet_hulls_into(
         c(p_WV, dtype=float), c(vertex_depth, dtype=float), c(faces, dtype=np.int64),
-        c(S_W, dtype=float), c(n_W, dtype=float), c(area, dtype=float),
-        c(vertex_extra, dtype=float))
-    return WettedPanels(sub_vertices=sub_vertices, sub_depths=sub_depths,
-                        sub_area_vectors=sub_area_vectors, sub_panel=sub_panel,
-                        panel_index=panel_index, wetted_area=wetted_area,
-                        wetted_centroid=wetted_centroid, unit_normal=unit_normal,
-                        sub_extra=sub_extra)
+        np.zeros(nf, np.int64), c(S_W, dtype=float), c(n_W, dtype=float), _IDENTITY,
+        c(area, dtype=float), c(vertex_extra, dtype=float), np.zeros((1, 3)), B.sub, B.subd,
+        B.subS, B.subp, B.subx, B.subb, B.index, B.wa, B.wc, B.wn, B.pb, np.empty(1),
+        np.empty((1, 3)))
+    return WettedPanels(sub_vertices=B.sub[:ns], sub_depths=B.subd[:ns],
+                        sub_area_vectors=B.subS[:ns], sub_panel=B.subp[:ns],
+                        panel_index=B.index[:nw], wetted_area=B.wa[:nw],
+                        wetted_centroid=B.wc[:nw], unit_normal=B.wn[:nw],
+                        sub_extra=B.subx[:ns])
+
+
+_IDENTITY = np.eye(3)[None]
 
 
 def clip_triangles(triangles_W: np.ndarray, depths: np.ndarray) -> WettedPanels:
