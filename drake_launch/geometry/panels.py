@@ -235,7 +235,7 @@ def wet_hulls_into(p_WV, depth_v, faces, face_body, S_B, n_B, R_WB, area, extra_
                    sub, subd, subS, subp, subx, subb, index, wa, wc, wn, pb, hull_area,
                    hull_centroid):
     """The wetted panels of all hulls (`wet_panels`, which calls it with one hull) and
-    `hull_area_centroids`, in one pass, into preallocated arrays; returns (number of
+    the hulls' wetted areas and centroids, in one pass, into preallocated arrays; returns (number of
     sub-triangles, number of wetted panels).
 
     A panel with three wet corners is kept whole; one with one wet corner gives its tip
@@ -365,7 +365,7 @@ def wet_hulls_into(p_WV, depth_v, faces, face_body, S_B, n_B, R_WB, area, extra_
         index[nw] = f
         pb[nw] = b
         nw += 1
-    # hull_area_centroids, the same sums
+    # Each hull's wetted area and the centroid of it (its body origin while dry).
     nb = p_WBo.shape[0]
     for h in range(nb):
         hull_area[h] = 0.0
@@ -506,29 +506,6 @@ def integrate_linear_pressure(
     w = pressure_wrenches(sub_vertices, sub_area_vectors, sub_pressures,
                           np.zeros(len(sub_vertices), np.int64), p_WO)
     return w[0, 3:], w[0, :3]
-
-
-@njit(cache=True)
-def hull_area_centroids(areas, centroids, panel_body, origins):
-    """((nb,) wetted area, (nb, 3) centroid of the wetted area) of each hull from its
-    wetted panels' areas (m,), centroids (m, 3) and hulls (m,); a dry hull's centroid is
-    its row of ``origins`` (nb, 3)."""
-    nb = origins.shape[0]
-    area = np.zeros(nb)
-    moment = np.zeros((nb, 3))
-    for k in range(areas.shape[0]):
-        b = panel_body[k]
-        area[b] += areas[k]
-        for j in range(3):
-            moment[b, j] += areas[k] * centroids[k, j]
-    for b in range(nb):
-        if area[b] > 0.0:
-            for j in range(3):
-                moment[b, j] /= area[b]
-        else:
-            for j in range(3):
-                moment[b, j] = origins[b, j]
-    return area, moment
 
 
 @njit(cache=True)
@@ -691,14 +668,6 @@ def _hull_rates(rates, points, face_body, wet_centroid, nb):
     return net, growth, moment
 
 
-@njit(cache=True)
-def _wetted_area_rates_kernel(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, v_WBo, depth,
-                              zt, zx, zy, h, wet_centroid):
-    rates = face_area_rates(p_WV, vertex_body, faces, p_WBo, w_WB, v_WBo, depth, zt, zx, zy,
-                            h)
-    points = face_cut_points(p_WV, depth, faces)
-    return _hull_rates(rates, points, face_body, wet_centroid, p_WBo.shape[0])
-
 
 @njit(cache=True, inline="always")
 def _face_cut_point(p_WV, depth_v, faces, f, out, row):
@@ -740,7 +709,7 @@ def wetted_area_rates(p_WV, vertex_body, faces, face_body, p_WBo, w_WB, v_WBo, d
                       zy, h, wet_centroid) -> AreaRates:
     """`AreaRates` of every hull (see there and `face_area_rates`); ``wet_centroid`` (nb, 3)
     stands for the growth point of a hull where nothing grows. One compiled call."""
-    return AreaRates(*_wetted_area_rates_kernel(p_WV, vertex_body, faces, face_body, p_WBo,
+    return AreaRates(*wetted_area_rates_sparse(p_WV, vertex_body, faces, face_body, p_WBo,
                                                 w_WB, v_WBo, depth, zt, zx, zy, h,
                                                 wet_centroid))
 
