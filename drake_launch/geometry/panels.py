@@ -559,6 +559,31 @@ def face_wetted_areas(p_WV, depth_v, faces):
     return out
 
 
+@njit(cache=True, inline="always")
+def _face_cut_point(p_WV, depth_v, faces, f, out, row):
+    """`face_cut_points` of face f into out[row]: the midpoint of its cut by the surface,
+    or its centroid where the surface does not cross it."""
+    i = (faces[f, 0], faces[f, 1], faces[f, 2])
+    d = (depth_v[i[0]], depth_v[i[1]], depth_v[i[2]])
+    nwet = (d[0] > 0.0) + (d[1] > 0.0) + (d[2] > 0.0)
+    if nwet == 0 or nwet == 3:
+        for j in range(3):
+            out[row, j] = (p_WV[i[0], j] + p_WV[i[1], j] + p_WV[i[2], j]) / 3.0
+        return
+    # Corner c is the odd one out (the only wet corner, or the only dry one); the cut runs
+    # between its two edges.
+    c = 0
+    for k in range(3):
+        if (d[k] > 0.0) == (nwet == 1):
+            c = k
+    a, b = (c + 1) % 3, (c + 2) % 3
+    ta = d[c] / (d[c] - d[a])
+    tb = d[c] / (d[c] - d[b])
+    for j in range(3):
+        pc = p_WV[i[c], j]
+        out[row, j] = pc + 0.5 * (ta * (p_WV[i[a], j] - pc) + tb * (p_WV[i[b], j] - pc))
+
+
 @njit(cache=True)
 def face_cut_points(p_WV, depth_v, faces):
     """(nf, 3) where each face's wetted part grows or shrinks: the midpoint of its cut by
@@ -566,25 +591,7 @@ def face_cut_points(p_WV, depth_v, faces):
     vanishes) when the surface crosses it, else its centroid [m]."""
     out = np.empty((faces.shape[0], 3))
     for f in range(faces.shape[0]):
-        i = (faces[f, 0], faces[f, 1], faces[f, 2])
-        d = (depth_v[i[0]], depth_v[i[1]], depth_v[i[2]])
-        nwet = (d[0] > 0.0) + (d[1] > 0.0) + (d[2] > 0.0)
-        if nwet == 0 or nwet == 3:
-            for j in range(3):
-                out[f, j] = (p_WV[i[0], j] + p_WV[i[1], j] + p_WV[i[2], j]) / 3.0
-            continue
-        # Corner c is the odd one out (the only wet corner, or the only dry one); the cut
-        # runs between its two edges.
-        c = 0
-        for k in range(3):
-            if (d[k] > 0.0) == (nwet == 1):
-                c = k
-        a, b = (c + 1) % 3, (c + 2) % 3
-        ta = d[c] / (d[c] - d[a])
-        tb = d[c] / (d[c] - d[b])
-        for j in range(3):
-            pc = p_WV[i[c], j]
-            out[f, j] = pc + 0.5 * (ta * (p_WV[i[a], j] - pc) + tb * (p_WV[i[b], j] - pc))
+        _face_cut_point(p_WV, depth_v, faces, f, out, f)
     return out
 
 
@@ -667,28 +674,6 @@ def _hull_rates(rates, points, face_body, wet_centroid, nb):
             moment[b, j] = moment[b, j] / growth[b] if growth[b] > 0.0 else wet_centroid[b, j]
     return net, growth, moment
 
-
-
-@njit(cache=True, inline="always")
-def _face_cut_point(p_WV, depth_v, faces, f, out, row):
-    """`face_cut_points` of face f into out[row]."""
-    i = (faces[f, 0], faces[f, 1], faces[f, 2])
-    d = (depth_v[i[0]], depth_v[i[1]], depth_v[i[2]])
-    nwet = (d[0] > 0.0) + (d[1] > 0.0) + (d[2] > 0.0)
-    if nwet == 0 or nwet == 3:
-        for j in range(3):
-            out[row, j] = (p_WV[i[0], j] + p_WV[i[1], j] + p_WV[i[2], j]) / 3.0
-        return
-    c = 0
-    for k in range(3):
-        if (d[k] > 0.0) == (nwet == 1):
-            c = k
-    a, b = (c + 1) % 3, (c + 2) % 3
-    ta = d[c] / (d[c] - d[a])
-    tb = d[c] / (d[c] - d[b])
-    for j in range(3):
-        pc = p_WV[i[c], j]
-        out[row, j] = pc + 0.5 * (ta * (p_WV[i[a], j] - pc) + tb * (p_WV[i[b], j] - pc))
 
 
 @njit(cache=True)
